@@ -11,6 +11,7 @@ pub mod contact;
 pub mod planner;
 pub mod profile;
 pub mod report;
+pub mod simulate;
 pub mod stats;
 pub mod track;
 pub mod vehicle;

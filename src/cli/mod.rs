@@ -5,6 +5,7 @@
 //! value), 2 internal error (a bug: please report it).
 
 pub mod profile;
+pub mod simulate;
 pub mod track;
 pub mod vehicle;
 pub mod wear;
@@ -42,6 +43,10 @@ pub enum Command {
     /// A time-domain run of a vehicle over a section (optionally with irregularities):
     /// diagnostics and contact history as CSV, and a plot.
     Dynamics(vehicle::DynamicsArgs),
+    /// The deterministic single-section wear simulation of a case file: dynamics → wear →
+    /// scaled step → profile update until a mileage or tonnage, with profiles, measures and
+    /// plots per step.
+    Simulate(simulate::SimulateArgs),
 }
 
 /// A failed command: a user error (exit 1) or an internal one (exit 2).
@@ -84,5 +89,6 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Wear(cmd) => wear::run(cmd),
         Command::Curving(args) => vehicle::curving(&args),
         Command::Dynamics(args) => vehicle::dynamics(&args),
+        Command::Simulate(args) => simulate::run(&args),
     }
 }

@@ -1,0 +1,272 @@
+//! A case from its file to its result: everything the case names is read and validated, the
+//! provider is set up, and the wear core's driver of the run mode evolves the profiles.
+
+use std::path::{Path, PathBuf};
+
+use super::case::{CaseCreep, CaseError, CaseLocalModel, CaseSpec, RunMode, TrackedRail};
+use super::provider::{DynamicsWearProvider, FrictionState, LocalPatchModel, ProviderCall};
+use crate::contact::{FastripOptions, FastsimOptions, PolachParams, Side, TangentialModel};
+use crate::profile::io::{read_profile, ReadOptions};
+use crate::profile::{Profile, ProfileKind};
+use crate::track::{
+    irregularity_rng, ElementKind, IrregularityGenerator, IrregularityModel, IrregularitySpec,
+    Section,
+};
+use crate::vehicle::setup::Rails;
+use crate::vehicle::statics::GRAVITY_MPS2;
+use crate::vehicle::{DynamicsError, DynamicsSettings, TrackTable, VehicleError, VehicleModel};
+use crate::wear::evolution::CombinedEvolution;
+use crate::wear::step::axle_passages_for_mgt;
+use crate::wear::{
+    evolve_combined, evolve_rail, evolve_wheel, EvolutionError, EvolutionSettings, Snapshot,
+};
+
+/// Why a simulation could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum SimulateError {
+    #[error(transparent)]
+    Case(#[from] CaseError),
+    #[error(transparent)]
+    Vehicle(#[from] VehicleError),
+    #[error("{file}: {key}: {message}")]
+    Input {
+        file: PathBuf,
+        key: &'static str,
+        message: String,
+    },
+    #[error(transparent)]
+    Dynamics(#[from] DynamicsError),
+    #[error("wear evolution: {0}")]
+    Evolution(#[from] EvolutionError),
+}
+
+/// A case with everything it names loaded.
+#[derive(Debug)]
+pub struct PreparedCase {
+    pub file: PathBuf,
+    pub spec: CaseSpec,
+    pub vehicle: VehicleModel,
+    pub section: Section,
+    pub track: TrackTable,
+    pub rails: Rails,
+    /// The evolving wheel, and the wheel classes of a rail run with their weights.
+    pub wheel: Profile,
+    pub wheel_classes: Vec<(Profile, f64)>,
+    pub tracked: Side,
+    pub friction: Vec<FrictionState>,
+    pub settings: DynamicsSettings,
+    pub evolution: EvolutionSettings,
+    /// Mean axle load of the vehicle (t), for the tonnage.
+    pub axle_load_t: f64,
+}
+
+/// What a run produced.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SimulationResult {
+    Wheel(Vec<Snapshot>),
+    Rail(Vec<Snapshot>),
+    Combined(CombinedEvolution),
+}
+
+/// Reads a case and everything it names.
+pub fn prepare(file: &Path) -> Result<PreparedCase, SimulateError> {
+    let spec = CaseSpec::load(file)?;
+    let base = file.parent().map(Path::to_path_buf).unwrap_or_default();
+    let input = |key: &'static str, message: String| SimulateError::Input {
+        file: file.to_path_buf(),
+        key,
+        message,
+    };
+    let vehicle = VehicleModel::load(&base.join(&spec.vehicle))?;
+    let section =
+        Section::load(&base.join(&spec.section)).map_err(|e| input("section", e.to_string()))?;
+    let irregularities = match &spec.irregularities {
+        Some(choice) => {
+            let model = IrregularityModel::from_name(&choice.model)
+                .map_err(|e| input("irregularities.model", e.to_string()))?;
+            let mut generator =
+                IrregularityGenerator::new(&IrregularitySpec::new(model), section.length_m())
+                    .map_err(|e| input("irregularities", e.to_string()))?;
+            Some(generator.generate(&mut irregularity_rng(choice.seed, 0, 0)))
+        }
+        None => None,
+    };
+    let track = TrackTable::new(&section, irregularities)?;
+    let read = |key: &'static str, name: &str, kind: ProfileKind| {
+        let options = ReadOptions {
+            kind: Some(kind),
+            ..Default::default()
+        };
+        read_profile(&base.join(name), options)
+            .map(|r| r.profile)
+            .map_err(|e| input(key, e.to_string()))
+    };
+    let mut rails = Rails::standard();
+    rails.gauge_m = spec
+        .gauge_mm
+        .map_or(section.nominal_gauge_m(), |g| g * 1e-3);
+    if let Some(name) = &spec.rail {
+        let rail = read("rail", name, ProfileKind::Rail)?;
+        rails.profiles = [rail.clone(), rail];
+    }
+    let wheel = match &spec.wheel {
+        Some(name) => read("wheel", name, ProfileKind::Wheel)?,
+        None => vehicle.wheelsets[0].profiles[0].clone(),
+    };
+    let mut wheel_classes = Vec::new();
+    for class in &spec.wheel_classes {
+        wheel_classes.push((
+            read("wheel_class.profile", &class.profile, ProfileKind::Wheel)?,
+            class.weight,
+        ));
+    }
+    if wheel_classes.is_empty() {
+        wheel_classes.push((wheel.clone(), 1.0));
+    }
+    let outer = outer_rail(&section);
+    let tracked = match spec.tracked_rail {
+        TrackedRail::High => outer,
+        TrackedRail::Low => other(outer),
+        TrackedRail::Left => Side::Left,
+        TrackedRail::Right => Side::Right,
+    };
+    let friction = spec
+        .friction
+        .iter()
+        .map(|f| {
+            let mut mu = [f.low_rail; 2];
+            mu[outer.index()] = f.high_rail;
+            FrictionState {
+                friction: mu,
+                weight: f.weight,
+            }
+        })
+        .collect();
+    let mut settings = DynamicsSettings::new(spec.speed_kmh / 3.6, 0.3);
+    settings.tangential = match spec.creep {
+        CaseCreep::Polach => TangentialModel::Polach(PolachParams::default()),
+        CaseCreep::She => TangentialModel::ShenHedrickElkins,
+        CaseCreep::Linear => TangentialModel::Linear,
+    };
+    let mut evolution = EvolutionSettings::default();
+    if let Some(step) = spec.wear.step {
+        evolution.step = step;
+    }
+    if let Some(smoothing) = spec.wear.smoothing {
+        evolution.smoothing = smoothing;
+    }
+    let axles = vehicle.axle_loads_n();
+    let axle_load_t = axles.iter().sum::<f64>() / axles.len() as f64 / GRAVITY_MPS2 / 1e3;
+    Ok(PreparedCase {
+        file: file.to_path_buf(),
+        spec,
+        vehicle,
+        section,
+        track,
+        rails,
+        wheel,
+        wheel_classes,
+        tracked,
+        friction,
+        settings,
+        evolution,
+        axle_load_t,
+    })
+}
+
+fn other(side: Side) -> Side {
+    match side {
+        Side::Left => Side::Right,
+        Side::Right => Side::Left,
+    }
+}
+
+/// The outer rail of the section's main curve (the arc with the largest turning angle):
+/// right for a left curve. A section without arcs counts as a left curve.
+pub fn outer_rail(section: &Section) -> Side {
+    let main = section
+        .elements()
+        .iter()
+        .filter(|e| e.kind == ElementKind::Arc)
+        .max_by(|a, b| {
+            (a.length_m * a.curvature_per_m[0].abs())
+                .total_cmp(&(b.length_m * b.curvature_per_m[0].abs()))
+        });
+    match main {
+        Some(arc) if arc.curvature_per_m[0] < 0.0 => Side::Left,
+        _ => Side::Right,
+    }
+}
+
+impl PreparedCase {
+    /// The provider of this case.
+    pub fn provider(&self) -> DynamicsWearProvider<'_> {
+        let local = match self.spec.wear.local_model {
+            CaseLocalModel::Fastsim => LocalPatchModel::Fastsim(FastsimOptions::default()),
+            CaseLocalModel::Fastrip => LocalPatchModel::Fastrip(FastripOptions { nx: 20, ny: 20 }),
+        };
+        let mut p = DynamicsWearProvider::new(
+            &self.vehicle,
+            &self.track,
+            self.settings.clone(),
+            self.rails.clone(),
+            self.tracked,
+            self.friction.clone(),
+            self.spec.wear.law,
+            local,
+        );
+        p.window_m = self.spec.wear.window_m.map(|[a, b]| (a, b));
+        p.sample_step_m = self.spec.wear.sample_step_m;
+        if let Some(rtol) = self.spec.rtol {
+            p.rtol = rtol;
+        }
+        p
+    }
+
+    /// Axle passages that carry `mgt` million gross tonnes with this vehicle.
+    pub fn passages_for_mgt(&self, mgt: f64) -> f64 {
+        axle_passages_for_mgt(mgt, self.axle_load_t)
+    }
+
+    /// Runs the case.
+    pub fn simulate(&self) -> Result<(SimulationResult, Vec<ProviderCall>), SimulateError> {
+        let mut provider = self.provider();
+        let rail = &self.rails.profiles[self.tracked.index()];
+        let run = &self.spec.run;
+        let result = match run.mode {
+            RunMode::Wheel => {
+                let km = run.wheel_km.unwrap_or_default();
+                SimulationResult::Wheel(evolve_wheel(
+                    &mut provider,
+                    &self.wheel,
+                    rail,
+                    km * 1e3,
+                    &self.evolution,
+                )?)
+            }
+            RunMode::Rail => {
+                let passages = self.passages_for_mgt(run.rail_mgt.unwrap_or_default());
+                SimulationResult::Rail(evolve_rail(
+                    &mut provider,
+                    &self.wheel_classes,
+                    rail,
+                    passages,
+                    &self.evolution,
+                )?)
+            }
+            RunMode::Combined => {
+                let km = run.wheel_km.unwrap_or_default();
+                let passages = self.passages_for_mgt(run.rail_mgt.unwrap_or_default());
+                SimulationResult::Combined(evolve_combined(
+                    &mut provider,
+                    &self.wheel,
+                    rail,
+                    km * 1e3,
+                    passages,
+                    &self.evolution,
+                )?)
+            }
+        };
+        Ok((result, provider.log))
+    }
+}

@@ -1,0 +1,242 @@
+//! The dynamics-driven wear-load provider: for the current wheel and rail profiles it runs
+//! the vehicle over the representative section once per friction state of the load
+//! collective, turns the contact history of the sampling window into wear loads, and
+//! averages them with the states' weights. The wear core's drivers (`evolve_wheel`,
+//! `evolve_rail`, `evolve_combined`) call it at every step.
+//!
+//! * **Profiles**: `wheel` is put on every wheel of the vehicle (both sides; the profile frame
+//!   mirrors it onto the right wheels), `rail` replaces the tracked rail; the other rail keeps
+//!   its initial profile.
+//! * **Wear of a patch** (as the contact-history replay does, [`crate::wear::history`]): the
+//!   patch's local solution by FASTSIM or FaStrip from its semi-axes, normal force, creepages
+//!   and friction; strip depths by the law (local laws per element, global laws spread by the
+//!   lateral load); deposited at the contact's arc lengths on both profiles.
+//! * **Accounting**: each output sample of the vehicle station stands for `sample_step_m` of
+//!   track. The wheel load (depth per metre run) is the mean over all wheels of the vehicle;
+//!   the rail load (depth per axle passage) the mean over the wheelsets passing the tracked
+//!   rail.
+//! * **Caching**: contact tables are cached by their inputs across calls.
+
+use crate::contact::{
+    fastrip, fastsim, FastripOptions, FastsimOptions, LocalSolution, PatchProblem, Side,
+};
+use crate::profile::Profile;
+use crate::vehicle::record::ContactRecord;
+use crate::vehicle::setup::{vehicle_contacts, Rails, TableCache};
+use crate::vehicle::{run, DynamicsSettings, RunOptions, TrackTable, VehicleModel};
+use crate::wear::accumulate::{PlacedPatch, RunAccumulator};
+use crate::wear::law::WearLaw;
+use crate::wear::patch::{
+    global_strip_wear, local_lateral_load, local_strip_wear, GlobalPatch, LateralLoad, StripWear,
+};
+use crate::wear::{EvolutionError, PairLoads, WearGrid, WearLoad, WearLoadProvider};
+
+/// The local patch model of the wear computation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LocalPatchModel {
+    Fastsim(FastsimOptions),
+    Fastrip(FastripOptions),
+}
+
+/// One friction state: coefficient on the left and right rail, and its weight.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrictionState {
+    pub friction: [f64; 2],
+    pub weight: f64,
+}
+
+/// What one call of the provider did (for the run log).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ProviderCall {
+    pub dynamics_runs: usize,
+    pub contact_records: usize,
+    pub seconds: f64,
+}
+
+/// The dynamics-driven [`WearLoadProvider`].
+#[derive(Debug)]
+pub struct DynamicsWearProvider<'a> {
+    pub vehicle: &'a VehicleModel,
+    pub track: &'a TrackTable,
+    pub settings: DynamicsSettings,
+    /// Initial rails; the tracked one is replaced by the provider's argument.
+    pub rails: Rails,
+    pub tracked: Side,
+    pub friction: Vec<FrictionState>,
+    pub law: WearLaw,
+    pub local_model: LocalPatchModel,
+    /// Stations (vehicle reference) whose samples count for wear; `None`: the whole run.
+    pub window_m: Option<(f64, f64)>,
+    pub sample_step_m: f64,
+    pub rtol: f64,
+    pub cache: TableCache,
+    pub log: Vec<ProviderCall>,
+    local: LocalSolution,
+    strips: Vec<StripWear>,
+    lateral: Vec<LateralLoad>,
+}
+
+impl<'a> DynamicsWearProvider<'a> {
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        vehicle: &'a VehicleModel,
+        track: &'a TrackTable,
+        settings: DynamicsSettings,
+        rails: Rails,
+        tracked: Side,
+        friction: Vec<FrictionState>,
+        law: WearLaw,
+        local_model: LocalPatchModel,
+    ) -> Self {
+        Self {
+            vehicle,
+            track,
+            settings,
+            rails,
+            tracked,
+            friction,
+            law,
+            local_model,
+            window_m: None,
+            sample_step_m: 0.5,
+            rtol: 1e-4,
+            cache: TableCache::new(),
+            log: Vec::new(),
+            local: LocalSolution::new(),
+            strips: Vec::new(),
+            lateral: Vec::new(),
+        }
+    }
+
+    /// The contact history of one friction state with `wheel` everywhere and `rail` tracked.
+    pub fn contact_history(
+        &mut self,
+        wheel: &Profile,
+        rail: &Profile,
+        friction: [f64; 2],
+    ) -> Result<Vec<ContactRecord>, EvolutionError> {
+        let model = self
+            .vehicle
+            .with_all_wheel_profiles(wheel, "evolving wheel");
+        let mut rails = self.rails.clone();
+        rails.profiles[self.tracked.index()] = rail.clone();
+        let contacts = vehicle_contacts(&model, &rails, self.settings.material, &mut self.cache)
+            .map_err(|e| EvolutionError::Provider(e.to_string()))?;
+        let mut settings = self.settings.clone();
+        settings.friction = friction;
+        let options = RunOptions {
+            output_step_m: self.sample_step_m,
+            record_window_m: self.window_m,
+            rtol: self.rtol,
+            ..Default::default()
+        };
+        let result = run(&model, &contacts, self.track, &settings, &options)
+            .map_err(|e| EvolutionError::Provider(e.to_string()))?;
+        Ok(result.contacts)
+    }
+
+    /// Strip depths of one patch into `self.strips`.
+    fn patch_wear(&mut self, r: &ContactRecord) -> Result<(), EvolutionError> {
+        let problem = PatchProblem {
+            a: r.a_m,
+            b: r.b_m,
+            normal_force: r.normal_force_n,
+            creepage: r.creepage,
+            friction: r.friction,
+            material: self.settings.material,
+            rolling_speed: r.speed_mps,
+        };
+        let forces = match &self.local_model {
+            LocalPatchModel::Fastsim(o) => fastsim(&problem, o, &mut self.local),
+            LocalPatchModel::Fastrip(o) => fastrip(&problem, o, &mut self.local),
+        }
+        .map_err(|e| EvolutionError::Provider(format!("patch at {:.2} m: {e}", r.distance_m)))?;
+        if self.law.is_local() {
+            local_strip_wear(&self.law, &self.local, r.speed_mps, &mut self.strips);
+        } else {
+            local_lateral_load(&self.local, &mut self.lateral);
+            let global = GlobalPatch {
+                normal_force: r.normal_force_n,
+                forces,
+                creepage: r.creepage,
+                contact_angle: r.contact_angle_rad,
+            };
+            global_strip_wear(&self.law, &global, &self.lateral, &mut self.strips);
+        }
+        Ok(())
+    }
+
+    /// Wear loads of one contact history.
+    fn history_loads(
+        &mut self,
+        records: &[ContactRecord],
+        wheel: &Profile,
+        rail: &Profile,
+    ) -> Result<PairLoads, EvolutionError> {
+        let other = self.rails.profiles[1 - self.tracked.index()].clone();
+        let (wheel_grid, tracked_grid, other_grid) = (
+            WearGrid::new(wheel),
+            WearGrid::new(rail),
+            WearGrid::new(&other),
+        );
+        let mut tracked = RunAccumulator::new(&wheel_grid, &tracked_grid);
+        let mut untracked = RunAccumulator::new(&wheel_grid, &other_grid);
+        let wheelsets = self.vehicle.wheelsets.len() as f64;
+        let mut last_sample = f64::NAN;
+        for r in records {
+            if r.distance_m != last_sample {
+                tracked.add_distance(self.sample_step_m);
+                untracked.add_distance(self.sample_step_m);
+                last_sample = r.distance_m;
+            }
+            let Some(side) = r.side else { continue };
+            self.patch_wear(r)?;
+            let placed = PlacedPatch {
+                strips: &self.strips,
+                s_wheel: r.s_wheel_m,
+                s_rail: r.s_rail_m,
+                sign: side.sign(),
+                rolling_radius: r.rolling_radius_m,
+                distance_step: self.sample_step_m / wheelsets,
+            };
+            if side == self.tracked {
+                tracked.add_patch(&placed);
+            } else {
+                untracked.add_patch(&placed);
+            }
+        }
+        let (wheel_a, rail_load) = tracked.finish().ok_or(EvolutionError::NoWear)?;
+        let (wheel_b, _) = untracked.finish().ok_or(EvolutionError::NoWear)?;
+        let wheel_load = WearLoad::weighted_average(&[(&wheel_a, 1.0), (&wheel_b, 1.0)])
+            .ok_or(EvolutionError::NoWear)?;
+        Ok(PairLoads {
+            wheel: wheel_load,
+            rail: rail_load,
+        })
+    }
+}
+
+impl WearLoadProvider for DynamicsWearProvider<'_> {
+    fn loads(&mut self, wheel: &Profile, rail: &Profile) -> Result<PairLoads, EvolutionError> {
+        let started = std::time::Instant::now();
+        let mut per_state = Vec::with_capacity(self.friction.len());
+        let mut records = 0;
+        for state in self.friction.clone() {
+            let history = self.contact_history(wheel, rail, state.friction)?;
+            records += history.len();
+            per_state.push((self.history_loads(&history, wheel, rail)?, state.weight));
+        }
+        let wheels: Vec<(&WearLoad, f64)> = per_state.iter().map(|(l, w)| (&l.wheel, *w)).collect();
+        let rails: Vec<(&WearLoad, f64)> = per_state.iter().map(|(l, w)| (&l.rail, *w)).collect();
+        let loads = PairLoads {
+            wheel: WearLoad::weighted_average(&wheels).ok_or(EvolutionError::NoWear)?,
+            rail: WearLoad::weighted_average(&rails).ok_or(EvolutionError::NoWear)?,
+        };
+        self.log.push(ProviderCall {
+            dynamics_runs: self.friction.len(),
+            contact_records: records,
+            seconds: started.elapsed().as_secs_f64(),
+        });
+        Ok(loads)
+    }
+}
