@@ -96,7 +96,7 @@ impl BodyFrame {
     }
 
     /// A body-axes plan vector turned into the plan.
-    fn to_plan(&self, v: [f64; 2]) -> [f64; 2] {
+    fn axes_to_plan(&self, v: [f64; 2]) -> [f64; 2] {
         [
             self.axes[0] * v[0] - self.axes[1] * v[1],
             self.axes[1] * v[0] + self.axes[0] * v[1],
@@ -104,7 +104,7 @@ impl BodyFrame {
     }
 
     /// A plan vector in body axes.
-    fn to_body(&self, v: [f64; 2]) -> [f64; 2] {
+    fn plan_to_axes(&self, v: [f64; 2]) -> [f64; 2] {
         [
             self.axes[0] * v[0] + self.axes[1] * v[1],
             -self.axes[1] * v[0] + self.axes[0] * v[1],
@@ -158,8 +158,8 @@ fn plan_deflection(
         ]
     };
     let (va, vb) = (vel(a, la), vel(b, lb));
-    let d = b.to_body(delta);
-    let rate = b.to_body([va[0] - vb[0], va[1] - vb[1]]);
+    let d = b.plan_to_axes(delta);
+    let rate = b.plan_to_axes([va[0] - vb[0], va[1] - vb[1]]);
     // Rate in the lower body's rotating axes: R_Bᵀ Δ̇ − ω_B ẑ × d.
     (d, [rate[0] + b.omega * d[1], rate[1] - b.omega * d[0]])
 }
@@ -179,13 +179,17 @@ pub fn element_effect(
     speed: f64,
 ) -> ElementEffect {
     let (ra, rb) = (&r[0], &r[1]);
-    let lever_a = a.to_plan([ra[0], ra[1]]);
-    let lever_b = b.to_plan([rb[0], rb[1]]);
+    let lever_a = a.axes_to_plan([ra[0], ra[1]]);
+    let lever_b = b.axes_to_plan([rb[0], rb[1]]);
     let (d_plan, rate_plan) = plan_deflection(a, b, lever_a, lever_b);
     // The same on the bodies' centre lines: its longitudinal part is what longitudinal
     // sliding of the bodies would take up (see the module docs).
-    let (d_centre, rate_centre) =
-        plan_deflection(a, b, a.to_plan([ra[0], 0.0]), b.to_plan([rb[0], 0.0]));
+    let (d_centre, rate_centre) = plan_deflection(
+        a,
+        b,
+        a.axes_to_plan([ra[0], 0.0]),
+        b.axes_to_plan([rb[0], 0.0]),
+    );
     let (rho_a, rho_a_rate) = a.plane_roll(speed);
     let (rho_b, rho_b_rate) = b.plane_roll(speed);
     let (d_rho, d_rho_rate) = (rho_a - rho_b, rho_a_rate - rho_b_rate);
@@ -209,7 +213,7 @@ pub fn element_effect(
         f[1] -= d[1].signum() * stop.force(d[1]);
     }
     f[2] += c.preload_n;
-    let f_plan = b.to_plan([f[0], f[1]]);
+    let f_plan = b.axes_to_plan([f[0], f[1]]);
     // Rotational couplings (moment on A; B takes the opposite).
     let yaw_moment = -c.yaw_stiffness * (a.track.heading + a.yaw - b.track.heading - b.yaw)
         - c.yaw_damping * (a.omega - b.omega);
@@ -223,7 +227,7 @@ pub fn element_effect(
         y1 * fz - z1 * fy
     };
     // Upper body: its plane is rolled by Δρ against the lower body's.
-    let fy_a_axes = a.to_body(f_plan)[1] + d_rho * f[2];
+    let fy_a_axes = a.plan_to_axes(f_plan)[1] + d_rho * f[2];
     let fz_a = f[2] - d_rho * f[1];
     let upper = BodyLoad {
         lateral: dot(f_plan, a.normal) + d_rho * f[2],

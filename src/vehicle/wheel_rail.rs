@@ -325,7 +325,7 @@ fn point_data(
     material: &Material,
 ) -> Result<PointData, ContactError> {
     let mut curvature = p.curvature;
-    let regularised = !(curvature.lateral >= MIN_LATERAL_CURVATURE_PER_M);
+    let regularised = curvature.lateral.is_nan() || curvature.lateral < MIN_LATERAL_CURVATURE_PER_M;
     if regularised {
         curvature.lateral = MIN_LATERAL_CURVATURE_PER_M;
     }
