@@ -328,12 +328,14 @@ fn left_and_right_curves_mirror() {
     assert!((left.carbody_lateral_acc_mps2 - right.carbody_lateral_acc_mps2).abs() < 1e-6);
 }
 
-/// Hunting of the Manchester vehicle (S1002 on UIC60 1:40, μ 0.3, Polach): the critical
-/// speed found by bisection with `critical_speed` between 40 and 60 m/s (a 3 mm disturbance of
-/// every wheelset, 1 km of straight track, decayed below 10 % over the last fifth) is
-/// 47.7 m/s ≈ 172 km/h. Well below it (30 m/s) the disturbance dies out (to < 2 %); well
-/// above (80 m/s) it grows into the flange-to-flange limit cycle (> 5 mm, twice the
-/// disturbance) without derailing.
+/// Hunting of the Manchester vehicle (S1002 on UIC60 1:40, μ 0.3, Polach). The critical
+/// speed, found with `stability::critical_speed` by bisection to 0.25 m/s between 40 and
+/// 60 m/s (a 3 mm disturbance of every wheelset on 1 km of straight, perfect track; "decays"
+/// = largest wheelset displacement over the last fifth below 10 % of the disturbance), is
+/// 53.0 m/s ≈ 191 km/h: at 50 m/s the disturbance dies out completely, at 52.5 m/s a small
+/// limit cycle (0.26 mm) remains, at 55 m/s 0.9 mm, at 80 m/s the flange-to-flange cycle
+/// (≈ 6 mm). Here: at 30 m/s it dies out (to < 2 %); at 80 m/s it grows into the limit cycle
+/// (> 5 mm, more than the disturbance) without derailing.
 #[test]
 fn hunting_decays_below_and_cycles_above_the_critical_speed() {
     let (model, contacts) = manchester();
