@@ -394,3 +394,61 @@ fn independent_wheels_show_no_kinematic_oscillation() {
     );
     assert_eq!(independent, 0);
 }
+
+/// A traction torque on one wheelset (seed 003 §2) is carried by its longitudinal creep
+/// forces: the spin balance makes Σ r F_x = T at every instant, so on straight track
+/// Σ F_x = T/r with r the contact's rolling radius (459.8 mm for the centred S1002 on UIC60,
+/// against the 460 mm nominal: 0.05 %). Tolerance 0.5 %. The wheelsets without torque carry
+/// only what their zero torque balance leaves when their two tread points roll on slightly
+/// different radii (Σ F_x = −Σ (rᵢ − r̄) Fᵢ / r̄, a few N): below 10 N, 0.05 % of the traction.
+#[test]
+fn traction_torque_is_carried_by_the_creep_forces() {
+    let text = std::fs::read_to_string(crate_path("fleets/vehicles/manchester.toml"))
+        .unwrap()
+        .replacen(
+            "axle = \"solid\"",
+            "axle = \"solid\"\ntraction_torque_knm = 10.0",
+            1,
+        );
+    let model =
+        VehicleModel::from_toml_str(&text, &crate_path("fleets/vehicles/manchester.toml")).unwrap();
+    assert!((model.wheelsets[0].traction_torque_nm - 1e4).abs() < 1e-9);
+    let contacts = vehicle_contacts(
+        &model,
+        &Rails::standard(),
+        Default::default(),
+        &mut TableCache::new(),
+    )
+    .unwrap();
+    let track = straight_track(&model, 50.0).unwrap();
+    let options = RunOptions {
+        output_step_m: 5.0,
+        ..Default::default()
+    };
+    let result = run(
+        &model,
+        &contacts,
+        &track,
+        &DynamicsSettings::new(20.0, 0.3),
+        &options,
+    )
+    .unwrap();
+    let last = result.contacts.last().unwrap().distance_m;
+    let force = |w: usize| -> f64 {
+        result
+            .contacts
+            .iter()
+            .filter(|r| r.distance_m == last && r.wheelset == w)
+            .map(|r| r.forces.fx)
+            .sum()
+    };
+    let expected = 1e4 / 0.46;
+    eprintln!(
+        "ΣF_x of the driven wheelset {:.1} N, T/r0 {expected:.1} N",
+        force(0)
+    );
+    assert!((force(0) / expected - 1.0).abs() < 0.005);
+    for w in 1..4 {
+        assert!(force(w).abs() < 10.0, "wheelset {w}: {}", force(w));
+    }
+}
