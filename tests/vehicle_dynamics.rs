@@ -452,3 +452,44 @@ fn traction_torque_is_carried_by_the_creep_forces() {
         assert!(force(w).abs() < 10.0, "wheelset {w}: {}", force(w));
     }
 }
+
+/// Lateral track flexibility (a rail mass on a spring and damper under each wheel, seed 001
+/// Fig. 4-1): in steady curving each rail sits where its spring carries the wheel's lateral
+/// force, y_r = −F_Y/k. Newton solves the rails with the vehicle to 1e-8 of the weight (≈ 4 mN
+/// against forces of kN), so the balance holds to 1e-6 relative; tolerance 1e-4.
+#[test]
+fn flexible_rails_carry_the_lateral_wheel_forces() {
+    use railwear::vehicle::system::Layout;
+    use railwear::vehicle::TrackFlexibility;
+    let (model, contacts) = manchester();
+    let mut settings = DynamicsSettings::new(40.0, 0.3);
+    settings.track_flexibility = Some(TrackFlexibility::default());
+    let case = CurvingCase {
+        radius_m: 600.0,
+        cant_m: 0.1,
+        speed_mps: 40.0,
+    };
+    let s = steady_curving(&model, &contacts, &case, &settings).unwrap();
+    let start = Layout::new(&model, true).rail_start.unwrap();
+    let k = TrackFlexibility::default().stiffness_mn_per_m * 1e6;
+    for (w, ws) in s.wheelsets.iter().enumerate() {
+        for (side, wheel) in ws.wheels.iter().enumerate() {
+            // Y positive outwards = −y for this left curve; the wheel's force on the rail is −F_Y.
+            let rail_force = -wheel.y_n;
+            let y_r = s.positions[start + 2 * w + side];
+            assert!(
+                (k * y_r - rail_force).abs() < 1e-4 * wheel.y_n.abs().max(1e3),
+                "ws {w} side {side}: k y {} vs {}",
+                k * y_r,
+                rail_force
+            );
+        }
+    }
+    let outer = s.positions[start + 1];
+    eprintln!(
+        "leading outer rail displaced {:.3} mm under Y = {:.1} kN",
+        outer * 1e3,
+        s.wheelsets[0].wheels[1].y_n / 1e3
+    );
+    assert!(outer < 0.0, "the outer (right) rail is pushed outwards");
+}
