@@ -11,7 +11,7 @@
 //! * Newton with a forward-difference Jacobian (steps 1e-7 m / 1e-7 rad: well above the
 //!   1e-8 relative tolerance of the spin balance, below any contact non-linearity) built
 //!   once and then kept current by Broyden's rank-one updates (rebuilt when a step fails to
-//!   descend), LU solve, steps limited to 0.5 mm of wheelset shift, and backtracking on the
+//!   descend), LU solve, steps limited to 1 mm of wheelset shift, and backtracking on the
 //!   scaled residual norm. Converged when the scaled residual is below 1e-8 (≈ 4 mN on a
 //!   44 t vehicle).
 //! * Trial points with a wheel past its steepest flange point are rejected in the line search,
@@ -46,9 +46,10 @@ pub const RESIDUAL_TOLERANCE: f64 = 1e-8;
 const MAX_NEWTON_ITERATIONS: usize = 200;
 /// Broyden updates between two rebuilt Jacobians.
 const JACOBIAN_REBUILD_EVERY: usize = 25;
-/// Largest wheelset lateral move per Newton step (m): half a millimetre, a few table steps,
-/// less than the width of the tread–flange transition of S1002 on UIC60 (≈ 1 mm).
-const MAX_WHEELSET_STEP_M: f64 = 5e-4;
+/// Largest wheelset lateral move per Newton step (m): 1 mm, ten table steps; a longer step
+/// could cross the whole tread–flange transition of S1002 on UIC60 (6.0–6.4 mm) at once and
+/// land past the flange's steepest point, which the line search then has to back out of.
+const MAX_WHEELSET_STEP_M: f64 = 1e-3;
 /// Forward-difference step (m or rad).
 const JACOBIAN_STEP: f64 = 1e-7;
 /// Margin of arc before and after the vehicle (m).
@@ -243,6 +244,8 @@ struct Newton<'a> {
     rate: DVector<f64>,
     /// Degrees of freedom held at their value (their residual is not solved for).
     frozen: Vec<bool>,
+    /// Residual evaluations so far.
+    pub evaluations: usize,
     pub iterations: usize,
     pub residual_norm: f64,
 }
@@ -277,6 +280,7 @@ impl<'a> Newton<'a> {
             state: DVector::zeros(2 * n),
             rate: DVector::zeros(2 * n),
             frozen: vec![false; n],
+            evaluations: 0,
             system,
             iterations: 0,
             residual_norm: f64::INFINITY,
@@ -285,6 +289,7 @@ impl<'a> Newton<'a> {
 
     /// Generalised-force residual at positions q (zero rates), written into `out`.
     fn residual(&mut self, q: &DVector<f64>, out: &mut DVector<f64>) -> Result<(), DynamicsError> {
+        self.evaluations += 1;
         let n = q.len();
         self.state.rows_mut(0, n).copy_from(q);
         self.state.rows_mut(n, n).fill(0.0);
