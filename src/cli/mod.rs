@@ -4,6 +4,9 @@
 //! Exit codes: 0 success, 1 user error (bad input, with a message naming the file, key and
 //! value), 2 internal error (a bug: please report it).
 
+pub mod contact;
+pub mod network;
+pub mod operation;
 pub mod profile;
 pub mod simulate;
 pub mod track;
@@ -29,10 +32,24 @@ pub enum Command {
     /// and plot.
     #[command(subcommand)]
     Profile(profile::ProfileCommand),
+    /// Wheel–rail contact: scan a wheelset's contact over lateral shifts, solve one patch's
+    /// creep forces, plot contact positions, Δr and a traction map.
+    #[command(subcommand)]
+    Contact(contact::ContactCommand),
     /// Track: irregularity realisations from PSD models, section geometry files, measured
     /// irregularity files and their PSD.
     #[command(subcommand)]
     Track(track::TrackCommand),
+    /// Networks: validate a network file, draw its plan view with curve radii.
+    #[command(subcommand)]
+    Network(network::NetworkCommand),
+    /// Operation: sample the semi-Markov operation histories of a scenario's fleet and write
+    /// them with the passage accounting (Parquet and CSV).
+    #[command(subcommand)]
+    Operation(operation::OperationCommand),
+    /// Statistical virtual track of a scenario (seed 002 Table 1 form) with its error against
+    /// the full network.
+    VirtualTrack(operation::VirtualTrackArgs),
     /// Wear laws and wear replay: draw a law (T-gamma, KTH Archard map, BRR, Zobory), replay a
     /// contact history (from railwear or Simpack/GENSYS/VAMPIRE) into profile evolution.
     #[command(subcommand)]
@@ -85,7 +102,11 @@ impl<E: Into<anyhow::Error>> From<E> for CliError {
 pub fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Profile(cmd) => profile::run(cmd),
+        Command::Contact(cmd) => contact::run(cmd),
         Command::Track(cmd) => track::run(cmd),
+        Command::Network(cmd) => network::run_network(cmd),
+        Command::Operation(cmd) => operation::run_operation(cmd),
+        Command::VirtualTrack(args) => operation::run_virtual_track(args),
         Command::Wear(cmd) => wear::run(cmd),
         Command::Curving(args) => vehicle::curving(&args),
         Command::Dynamics(args) => vehicle::dynamics(&args),

@@ -1,5 +1,5 @@
 //! `railwear simulate CASE.toml`: the deterministic single-section wear simulation, written
-//! to an output folder: profile snapshots and measures per step (CSV), plots of the profiles
+//! to an output folder: profile snapshots and measures per step (Parquet and CSV), plots of the profiles
 //! over the steps, of Sd, Sh and qR against km (wheel) and of the rail wear against MGT, and a
 //! summary of the run.
 
@@ -16,6 +16,7 @@ use crate::profile::MM;
 use crate::report::output::OutputDir;
 use crate::report::plot::{render, Line, LineFigure, LinePanel};
 use crate::report::profile_plot::{plot_profiles, LabelledProfile};
+use crate::report::tables::{write_tables, ColumnData, Table};
 use crate::simulate::{prepare, PreparedCase, ProviderCall, SimulationResult};
 use crate::wear::Snapshot;
 
@@ -124,8 +125,16 @@ fn summary(
     s
 }
 
-fn profiles_csv(snapshots: &[Snapshot], amount_column: &str, scale: f64) -> String {
-    let mut text = format!("step,{amount_column},point,s_mm,y_mm,z_mm\n");
+/// Every snapshot's points as a table: step, amount, point index, arc length, y, z (mm).
+fn profiles_table(name: &str, snapshots: &[Snapshot], amount_column: &str, scale: f64) -> Table {
+    let (mut step, mut amount, mut point, mut s_mm, mut y_mm, mut z_mm) = (
+        Vec::new(),
+        Vec::new(),
+        Vec::new(),
+        Vec::new(),
+        Vec::new(),
+        Vec::new(),
+    );
     for snap in snapshots {
         for (i, (p, s)) in snap
             .profile
@@ -134,18 +143,21 @@ fn profiles_csv(snapshots: &[Snapshot], amount_column: &str, scale: f64) -> Stri
             .zip(snap.profile.arc_length())
             .enumerate()
         {
-            let _ = writeln!(
-                text,
-                "{},{},{i},{:.6},{:.6},{:.6}",
-                snap.step,
-                snap.amount * scale,
-                s / MM,
-                p.x / MM,
-                p.y / MM
-            );
+            step.push(snap.step as u64);
+            amount.push(snap.amount * scale);
+            point.push(i as u64);
+            s_mm.push(s / MM);
+            y_mm.push(p.x / MM);
+            z_mm.push(p.y / MM);
         }
     }
-    text
+    Table::new(format!("profiles_{name}"))
+        .with("step", ColumnData::U64(step))
+        .with(amount_column, ColumnData::F64(amount))
+        .with("point", ColumnData::U64(point))
+        .with("s_mm", ColumnData::F64(s_mm))
+        .with("y_mm", ColumnData::F64(y_mm))
+        .with("z_mm", ColumnData::F64(z_mm))
 }
 
 fn profile_plot(
@@ -174,56 +186,67 @@ fn profile_plot(
 }
 
 fn write_wheel(out: &OutputDir, name: &str, snapshots: &[Snapshot]) -> Result<(), CliError> {
-    out.write(
-        &format!("profiles_{name}.csv"),
-        profiles_csv(snapshots, "km", 1e-3).as_bytes(),
-    )?;
     let reference = &snapshots[0].profile;
-    let mut text = String::from(
-        "step,km,flange_height_mm,flange_thickness_mm,qr_mm,radius_loss_mm,worn_area_mm2\n",
-    );
-    let mut series: Vec<Vec<(f64, f64)>> = vec![Vec::new(); 4];
+    let columns = [
+        "flange_height_mm",
+        "flange_thickness_mm",
+        "qr_mm",
+        "radius_loss_mm",
+        "worn_area_mm2",
+    ];
+    let mut values: Vec<Vec<f64>> = vec![Vec::new(); columns.len()];
+    let (mut steps, mut km) = (Vec::new(), Vec::new());
     for s in snapshots {
         let m = wheel_measures(&s.profile)
             .map_err(|e| CliError::User(anyhow!("wheel step {}: {e}", s.step)))?;
         let loss = radius_loss(&s.profile, reference)
             .map_err(|e| CliError::User(anyhow!("wheel step {}: {e}", s.step)))?;
-        let km = s.amount * 1e-3;
-        let _ = writeln!(
-            text,
-            "{},{km},{:.6},{:.6},{:.6},{:.6},{:.6}",
-            s.step,
+        steps.push(s.step as u64);
+        km.push(s.amount * 1e-3);
+        let row = [
             m.flange_height / MM,
             m.flange_thickness / MM,
             m.qr / MM,
             loss / MM,
-            worn_area(reference, &s.profile) / (MM * MM)
-        );
-        for (k, v) in [m.flange_thickness, m.flange_height, m.qr, loss]
-            .iter()
-            .enumerate()
-        {
-            series[k].push((km, v / MM));
+            worn_area(reference, &s.profile) / (MM * MM),
+        ];
+        for (column, v) in values.iter_mut().zip(row) {
+            column.push(v);
         }
     }
-    out.write(&format!("measures_{name}.csv"), text.as_bytes())?;
-    let labels = [
-        "Sd flange thickness [mm]",
-        "Sh flange height [mm]",
-        "qR [mm]",
-        "radius loss [mm]",
+    let mut measures = Table::new(format!("measures_{name}"))
+        .with("step", ColumnData::U64(steps))
+        .with("km", ColumnData::F64(km.clone()));
+    for (column, v) in columns.iter().zip(&values) {
+        measures = measures.with(*column, ColumnData::F64(v.clone()));
+    }
+    write_tables(
+        out,
+        &[profiles_table(name, snapshots, "km", 1e-3), measures],
+        &[],
+    )?;
+    let series = |k: usize| {
+        km.iter()
+            .copied()
+            .zip(values[k].iter().copied())
+            .collect::<Vec<_>>()
+    };
+    let panels = [
+        (1, "Sd flange thickness [mm]"),
+        (0, "Sh flange height [mm]"),
+        (2, "qR [mm]"),
+        (3, "radius loss [mm]"),
     ];
     let figure = LineFigure {
         title: format!("{name}: EN 15313 measures against distance run"),
-        panels: series
-            .into_iter()
-            .zip(labels)
-            .map(|(points, label)| LinePanel {
+        panels: panels
+            .iter()
+            .map(|&(k, label)| LinePanel {
                 x_desc: "distance run [km]".into(),
                 y_desc: label.into(),
                 lines: vec![Line {
                     label: String::new(),
-                    points,
+                    points: series(k),
                 }],
             })
             .collect(),
@@ -241,42 +264,46 @@ fn write_rail(
     case: &PreparedCase,
 ) -> Result<(), CliError> {
     let mgt_per_passage = case.axle_load_t * 1e-6;
-    out.write(
-        &format!("profiles_{name}.csv"),
-        profiles_csv(snapshots, "mgt", mgt_per_passage).as_bytes(),
-    )?;
     let reference = &snapshots[0].profile;
-    let mut text = String::from(
-        "step,axle_passages,mgt,vertical_wear_mm,side_wear_mm,wear_45_mm,worn_area_mm2\n",
-    );
-    let mut series: Vec<Vec<(f64, f64)>> = vec![Vec::new(); 4];
+    let columns = [
+        "side_wear_mm",
+        "vertical_wear_mm",
+        "wear_45_mm",
+        "worn_area_mm2",
+    ];
+    let mut values: Vec<Vec<f64>> = vec![Vec::new(); columns.len()];
+    let (mut steps, mut passages, mut mgt) = (Vec::new(), Vec::new(), Vec::new());
     for s in snapshots {
         let w = rail_wear(&s.profile, reference)
             .map_err(|e| CliError::User(anyhow!("rail step {}: {e}", s.step)))?;
-        let mgt = s.amount * mgt_per_passage;
-        let _ = writeln!(
-            text,
-            "{},{},{mgt:.6},{:.6},{:.6},{:.6},{:.6}",
-            s.step,
-            s.amount,
-            w.vertical_wear / MM,
-            w.side_wear / MM,
-            w.wear_45 / MM,
-            w.worn_area / (MM * MM)
-        );
-        for (k, v) in [
+        steps.push(s.step as u64);
+        passages.push(s.amount);
+        mgt.push(s.amount * mgt_per_passage);
+        let row = [
             w.side_wear / MM,
             w.vertical_wear / MM,
             w.wear_45 / MM,
             w.worn_area / (MM * MM),
-        ]
-        .iter()
-        .enumerate()
-        {
-            series[k].push((mgt, *v));
+        ];
+        for (column, v) in values.iter_mut().zip(row) {
+            column.push(v);
         }
     }
-    out.write(&format!("measures_{name}.csv"), text.as_bytes())?;
+    let mut measures = Table::new(format!("measures_{name}"))
+        .with("step", ColumnData::U64(steps))
+        .with("axle_passages", ColumnData::F64(passages))
+        .with("mgt", ColumnData::F64(mgt.clone()));
+    for (column, v) in columns.iter().zip(&values) {
+        measures = measures.with(*column, ColumnData::F64(v.clone()));
+    }
+    write_tables(
+        out,
+        &[
+            profiles_table(name, snapshots, "mgt", mgt_per_passage),
+            measures,
+        ],
+        &[],
+    )?;
     let labels = [
         "side wear [mm]",
         "vertical wear [mm]",
@@ -285,15 +312,15 @@ fn write_rail(
     ];
     let figure = LineFigure {
         title: format!("{name} ({} rail): wear against tonnage", case.tracked),
-        panels: series
-            .into_iter()
-            .zip(labels)
-            .map(|(points, label)| LinePanel {
+        panels: labels
+            .iter()
+            .enumerate()
+            .map(|(k, label)| LinePanel {
                 x_desc: "tonnage [MGT]".into(),
-                y_desc: label.into(),
+                y_desc: (*label).into(),
                 lines: vec![Line {
                     label: String::new(),
-                    points,
+                    points: mgt.iter().copied().zip(values[k].iter().copied()).collect(),
                 }],
             })
             .collect(),

@@ -37,12 +37,30 @@ pub struct KalkerCoefficients {
 /// Columns of one table row: C11 (ν = 0, .25, .5), C22 (…), C23 (…).
 type Row = [[f64; 3]; 3];
 
-/// Table E.3, case 1: rows a/b = 0.1, 0.2, …, 1.0 (REFERENCE §1.2).
+/// Table E.3, case 1: rows a/b = 0.1, 0.2, …, 1.0 (REFERENCE §1.2). (3.14 is Kalker's printed
+/// C22 value, not π.)
+#[allow(clippy::approx_constant)]
 const CASE_A_OVER_B: [Row; 10] = [
-    [[2.51, 3.31, 4.85], [2.51, 2.52, 2.53], [0.334, 0.473, 0.731]],
-    [[2.59, 3.37, 4.81], [2.59, 2.63, 2.66], [0.483, 0.603, 0.809]],
-    [[2.68, 3.44, 4.80], [2.68, 2.75, 2.81], [0.607, 0.715, 0.889]],
-    [[2.78, 3.53, 4.82], [2.78, 2.88, 2.98], [0.720, 0.823, 0.977]],
+    [
+        [2.51, 3.31, 4.85],
+        [2.51, 2.52, 2.53],
+        [0.334, 0.473, 0.731],
+    ],
+    [
+        [2.59, 3.37, 4.81],
+        [2.59, 2.63, 2.66],
+        [0.483, 0.603, 0.809],
+    ],
+    [
+        [2.68, 3.44, 4.80],
+        [2.68, 2.75, 2.81],
+        [0.607, 0.715, 0.889],
+    ],
+    [
+        [2.78, 3.53, 4.82],
+        [2.78, 2.88, 2.98],
+        [0.720, 0.823, 0.977],
+    ],
     [[2.88, 3.62, 4.83], [2.88, 3.01, 3.14], [0.827, 0.929, 1.07]],
     [[2.98, 3.72, 4.91], [2.98, 3.14, 3.31], [0.930, 1.03, 1.18]],
     [[3.09, 3.81, 4.97], [3.09, 3.28, 3.48], [1.03, 1.14, 1.29]],
@@ -65,11 +83,36 @@ const CASE_B_OVER_A: [Row; 10] = [
     [[3.40, 4.12, 5.20], [3.40, 3.67, 3.98], [1.33, 1.47, 1.63]],
 ];
 
+/// Element-wise reciprocals of a table (the ν interpolation works on 1/C), at compile time.
+const fn reciprocal(table: [Row; 10]) -> [Row; 10] {
+    let mut out = table;
+    let mut r = 0;
+    while r < 10 {
+        let mut c = 0;
+        while c < 3 {
+            let mut j = 0;
+            while j < 3 {
+                out[r][c][j] = 1.0 / table[r][c][j];
+                j += 1;
+            }
+            c += 1;
+        }
+        r += 1;
+    }
+    out
+}
+
+const INVERSE_A_OVER_B: [Row; 10] = reciprocal(CASE_A_OVER_B);
+const INVERSE_B_OVER_A: [Row; 10] = reciprocal(CASE_B_OVER_A);
+
 /// Below this g the asymptotes replace the table (CONTACT `linrol`: g < 0.101).
 const ASYMPTOTE_BELOW: f64 = 0.101;
 
 /// Kalker's coefficients at semi-axis ratio `a_over_b` > 0 and Poisson ratio ν ∈ [0, 0.5].
-pub fn kalker_coefficients(a_over_b: f64, poisson: f64) -> Result<KalkerCoefficients, ContactError> {
+pub fn kalker_coefficients(
+    a_over_b: f64,
+    poisson: f64,
+) -> Result<KalkerCoefficients, ContactError> {
     positive("semi-axis ratio a/b", a_over_b)?;
     in_range("Poisson ratio ν", poisson, 0.0, 0.5)?;
     Ok(kalker_coefficients_unchecked(a_over_b, poisson))
@@ -77,10 +120,10 @@ pub fn kalker_coefficients(a_over_b: f64, poisson: f64) -> Result<KalkerCoeffici
 
 /// As [`kalker_coefficients`] for inputs already validated (a/b > 0 finite, 0 ≤ ν ≤ 0.5).
 pub(crate) fn kalker_coefficients_unchecked(a_over_b: f64, nu: f64) -> KalkerCoefficients {
-    let (g, table) = if a_over_b <= 1.0 {
-        (a_over_b, &CASE_A_OVER_B)
+    let (g, inverse) = if a_over_b <= 1.0 {
+        (a_over_b, &INVERSE_A_OVER_B)
     } else {
-        (1.0 / a_over_b, &CASE_B_OVER_A)
+        (1.0 / a_over_b, &INVERSE_B_OVER_A)
     };
     if g < ASYMPTOTE_BELOW {
         return if a_over_b <= 1.0 {
@@ -96,12 +139,12 @@ pub(crate) fn kalker_coefficients_unchecked(a_over_b: f64, nu: f64) -> KalkerCoe
     let fac = position - upper as f64;
     let weights = lagrange_weights(nu);
     let at_row = |row: &Row, column: usize| -> f64 {
-        let inverse: f64 = (0..3).map(|j| weights[j] / row[column][j]).sum();
-        1.0 / inverse
+        let c = &row[column];
+        1.0 / (weights[0] * c[0] + weights[1] * c[1] + weights[2] * c[2])
     };
     let column = |c: usize| {
-        let lo = at_row(&table[upper - 1], c);
-        let hi = at_row(&table[upper], c);
+        let lo = at_row(&inverse[upper - 1], c);
+        let hi = at_row(&inverse[upper], c);
         lo + (hi - lo) * fac
     };
     KalkerCoefficients {
