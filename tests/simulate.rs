@@ -8,7 +8,8 @@ use railwear::profile::clean::{FileAxes, FileFrame};
 use railwear::profile::measures::wheel_measures;
 use railwear::profile::wear_ops::{depth_along_normals, worn_area};
 use railwear::simulate::{
-    prepare, DynamicsWearProvider, FrictionState, LocalPatchModel, SimulationResult,
+    prepare, wear_fastsim_options, DynamicsWearProvider, FrictionState, LocalPatchModel,
+    SimulationResult,
 };
 use railwear::track::Section;
 use railwear::vehicle::record::history_csv;
@@ -26,8 +27,9 @@ fn root(rel: &str) -> PathBuf {
 /// (a vehicle passage), the provider their mean (an axle passage), so the replayed rail load of
 /// the tracked side is n_wheelsets times the provider's. The two differ only in how the ends
 /// of the sampled window are weighted (a half sample at each end in the replay: 1/N of the
-/// ~320 samples) and in the arc length found back from the lateral position on the profile;
-/// tolerance 2 % on the worn area.
+/// ~320 samples, ≤ 0.3 %) and in the arc length found back from the lateral position on the
+/// profile; both solve the patches with FASTSIM under the Hertzian bound. Tolerance 0.5 % on
+/// the worn area (measured: 0.006 %).
 #[test]
 fn contact_history_replays_to_the_providers_loads() {
     let model = VehicleModel::load(&root("fleets/vehicles/manchester.toml")).unwrap();
@@ -46,7 +48,7 @@ fn contact_history_replays_to_the_providers_loads() {
             weight: 1.0,
         }],
         law,
-        LocalPatchModel::Fastsim(Default::default()),
+        LocalPatchModel::Fastsim(wear_fastsim_options()),
     );
     provider.window_m = Some((100.0, 260.0));
     let wheel = model.wheelsets[0].profiles[0].clone();
@@ -83,7 +85,7 @@ fn contact_history_replays_to_the_providers_loads() {
     let grid = WearGrid::new(&rail);
     let (a, b) = (area(&replayed.rail, &grid), 4.0 * area(&own.rail, &grid));
     eprintln!("rail worn area per vehicle passage: replay {a:.4e} m², provider × 4 {b:.4e} m²");
-    assert!(a > 0.0 && (a / b - 1.0).abs() < 0.02, "{a} vs {b}");
+    assert!(a > 0.0 && (a / b - 1.0).abs() < 0.005, "{a} vs {b}");
 }
 
 /// Two adaptive steps (0.1 mm of largest depth each, seed 002's threshold) of the Manchester

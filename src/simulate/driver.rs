@@ -5,7 +5,9 @@ use std::path::{Path, PathBuf};
 
 use super::case::{CaseCreep, CaseError, CaseLocalModel, CaseSpec, RunMode, TrackedRail};
 use super::provider::{DynamicsWearProvider, FrictionState, LocalPatchModel, ProviderCall};
-use crate::contact::{FastripOptions, FastsimOptions, PolachParams, Side, TangentialModel};
+use crate::contact::{
+    FastripOptions, FastsimOptions, PolachParams, Side, TangentialModel, TractionBound,
+};
 use crate::profile::io::{read_profile, ReadOptions};
 use crate::profile::{Profile, ProfileKind};
 use crate::track::{
@@ -198,11 +200,21 @@ pub fn outer_rail(section: &Section) -> Side {
     }
 }
 
+/// FASTSIM for wear: 20 × 20 cells with the Hertzian (elliptic) pressure bound, because the
+/// wear laws take the Hertzian contact pressure (seed 001 §2.3.2) — the same choice as the
+/// contact-history replay (`wear::history`), so a replayed history gives the same loads.
+pub fn wear_fastsim_options() -> FastsimOptions {
+    FastsimOptions {
+        bound: TractionBound::Elliptic,
+        ..FastsimOptions::default()
+    }
+}
+
 impl PreparedCase {
     /// The provider of this case.
     pub fn provider(&self) -> DynamicsWearProvider<'_> {
         let local = match self.spec.wear.local_model {
-            CaseLocalModel::Fastsim => LocalPatchModel::Fastsim(FastsimOptions::default()),
+            CaseLocalModel::Fastsim => LocalPatchModel::Fastsim(wear_fastsim_options()),
             CaseLocalModel::Fastrip => LocalPatchModel::Fastrip(FastripOptions { nx: 20, ny: 20 }),
         };
         let mut p = DynamicsWearProvider::new(

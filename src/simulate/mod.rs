@@ -20,5 +20,5 @@ pub mod driver;
 pub mod provider;
 
 pub use case::{CaseError, CaseSpec, RunMode};
-pub use driver::{prepare, PreparedCase, SimulateError, SimulationResult};
+pub use driver::{prepare, wear_fastsim_options, PreparedCase, SimulateError, SimulationResult};
 pub use provider::{DynamicsWearProvider, FrictionState, LocalPatchModel, ProviderCall};
