@@ -4,6 +4,7 @@
 //! This module is being built up in stages; today it holds the reproducibility machinery
 //! that every other part relies on: per-sample streams ([`seeds`]) and shards ([`shard`]).
 
+pub mod record;
 pub mod seeds;
 pub mod shard;
 

@@ -1,0 +1,317 @@
+//! What the planner produces: the layout of a forecast (shared by every sample: snapshot
+//! times, wheel position classes, rails, their grids) and the record of one Monte Carlo
+//! sample. Records are the planner's partial accumulators: a shard writes the records of
+//! its samples, `railwear merge` unions shards and folds the records in sample order, so a
+//! merged report is bit for bit the report of one run ([`crate::stats`] on ordering).
+//!
+//! Units: SI inside (m, s); the `_mm`/`_days`/`_km` suffixes of report columns are applied
+//! when tables are written. Profile shapes are stored as **depths along the nominal
+//! profile's normal** (m, positive = material removed) on a fixed arc-length grid of the
+//! nominal profile ([`ProfileGrid`]); the worn point is [`ProfileGrid::worn_point`].
+
+use serde::{Deserialize, Serialize};
+
+use crate::profile::Profile;
+
+/// Points of the nominal profile where depths are recorded.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ProfileGrid {
+    /// Arc length on the nominal profile from its first point, m.
+    pub s_m: Vec<f64>,
+    /// Nominal lateral and vertical coordinates, m (profile frame of [`crate::profile`]).
+    pub y_m: Vec<f64>,
+    pub z_m: Vec<f64>,
+    /// Unit normal pointing into the material (the direction depths are removed along).
+    pub inward_y: Vec<f64>,
+    pub inward_z: Vec<f64>,
+}
+
+impl ProfileGrid {
+    /// `points` positions at equal arc length over the whole nominal profile.
+    ///
+    /// The depth at a grid point of a worn profile is
+    /// [`crate::profile::wear_ops::depth_at`] along the nominal outward normal (positive =
+    /// material removed); [`ProfileGrid::depths_of`] computes them all.
+    pub fn on(profile: &Profile, points: usize) -> Self {
+        let total = profile.total_length();
+        let n = points.max(2);
+        let mut grid = ProfileGrid {
+            s_m: Vec::with_capacity(n),
+            y_m: Vec::with_capacity(n),
+            z_m: Vec::with_capacity(n),
+            inward_y: Vec::with_capacity(n),
+            inward_z: Vec::with_capacity(n),
+        };
+        for i in 0..n {
+            let s = total * i as f64 / (n - 1) as f64;
+            let p = profile.point_at(s);
+            let inward = -profile.normal_at(s);
+            grid.s_m.push(s);
+            grid.y_m.push(p.x);
+            grid.z_m.push(p.y);
+            grid.inward_y.push(inward.x);
+            grid.inward_z.push(inward.y);
+        }
+        grid
+    }
+
+    pub fn len(&self) -> usize {
+        self.s_m.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.s_m.is_empty()
+    }
+
+    /// Depths of a worn profile at every grid point, m (0 where the worn profile does not
+    /// reach, e.g. beyond its ends).
+    pub fn depths_of(&self, worn: &Profile) -> Vec<f64> {
+        (0..self.len())
+            .map(|i| {
+                let n = nalgebra::Vector2::new(-self.inward_y[i], -self.inward_z[i]);
+                let p = nalgebra::Vector2::new(self.y_m[i], self.z_m[i]);
+                crate::profile::wear_ops::depth_at(n, p, worn).unwrap_or(0.0)
+            })
+            .collect()
+    }
+
+    /// The worn point (y, z), m, at grid position `i` for a depth `depth_m` removed there.
+    pub fn worn_point(&self, i: usize, depth_m: f64) -> (f64, f64) {
+        (
+            self.y_m[i] + depth_m * self.inward_y[i],
+            self.z_m[i] + depth_m * self.inward_z[i],
+        )
+    }
+}
+
+/// Which side of the vehicle a wheel is on (fleet convention: side a, side b).
+pub use crate::fleet::VehicleSide;
+pub use crate::network::{RailSide, TrackUse};
+
+/// A wheel position class: vehicle type × axle × side.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WheelClassInfo {
+    /// e.g. `sirio/axle1/a`.
+    pub label: String,
+    pub vehicle_type: String,
+    /// 1-based, counted from end 1.
+    pub axle: u32,
+    /// "a" or "b".
+    pub side: String,
+    /// Nominal (new) profile and its grid.
+    pub grid: ProfileGrid,
+}
+
+/// A rail: section × track × side (looking forward along the section).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RailInfo {
+    /// e.g. `AV08/up/left`.
+    pub label: String,
+    pub section: String,
+    /// "single", "up" or "down".
+    pub track: String,
+    /// "left" or "right".
+    pub side: String,
+    /// Tightest radius of the section, m (`None`: straight).
+    pub min_radius_m: Option<f64>,
+    pub grid: ProfileGrid,
+}
+
+/// A simulated vehicle.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct VehicleInfo {
+    pub id: String,
+    pub vehicle_type: String,
+    /// Indices into [`PlanLayout::wheel_classes`] of its wheels, ordered axle 1 a, 1 b, 2 a …
+    pub wheel_classes: Vec<usize>,
+    pub initial_diameter_m: f64,
+}
+
+/// The layout of one forecast: identical for every sample and every shard of one scenario
+/// and settings (a merge refuses shards whose layouts differ).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PlanLayout {
+    pub scenario: String,
+    pub scenario_file: String,
+    pub seed: u64,
+    /// Samples of the whole plan (all shards).
+    pub samples: u32,
+    pub horizon_days: f64,
+    /// Times of the profile snapshots, days from the start (0 first, the horizon last).
+    pub snapshot_days: Vec<f64>,
+    pub wheel_classes: Vec<WheelClassInfo>,
+    pub rails: Vec<RailInfo>,
+    pub vehicles: Vec<VehicleInfo>,
+    /// What is sampled, one line each, for the summary.
+    pub sampled_inputs: Vec<String>,
+    /// Settings worth stating in the summary (law, step, friction collective, …).
+    pub settings: Vec<(String, String)>,
+}
+
+/// The stochastic inputs drawn for one sample.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SampledInputs {
+    /// Label of the friction state of the friction collective, e.g. "μ 0.30".
+    pub friction_state: String,
+    pub friction: f64,
+    /// Multiplier on every wear coefficient (1 = nominal).
+    pub wear_factor: f64,
+    /// Fleet mean of the daily km per vehicle in this sample, m.
+    pub mean_daily_distance_m: f64,
+}
+
+/// One wheel's profile at one snapshot.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WheelObservation {
+    /// Index into [`PlanLayout::vehicles`].
+    pub vehicle: usize,
+    /// Index into [`PlanLayout::wheel_classes`].
+    pub class: usize,
+    /// Index into [`PlanLayout::snapshot_days`].
+    pub snapshot: usize,
+    /// Depth along the class grid's normals, m.
+    pub depth_m: Vec<f64>,
+}
+
+/// One rail's profile at one snapshot.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RailObservation {
+    /// Index into [`PlanLayout::rails`].
+    pub rail: usize,
+    pub snapshot: usize,
+    pub depth_m: Vec<f64>,
+}
+
+/// Maintenance measures of one wheel at one snapshot.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct WheelMeasureRow {
+    pub vehicle: usize,
+    pub class: usize,
+    pub snapshot: usize,
+    /// Odometer since the start of the forecast, m.
+    pub distance_m: f64,
+    /// Since the last reprofiling (or the start), m.
+    pub distance_since_turning_m: f64,
+    /// Flange height Sh, flange thickness Sd, qR, m.
+    pub sh_m: f64,
+    pub sd_m: f64,
+    pub qr_m: f64,
+    /// Rolling-circle diameter, m (after any turning), and the radius lost to wear since
+    /// the last turning at the tread datum, m.
+    pub diameter_m: f64,
+    pub radius_loss_m: f64,
+}
+
+/// Wear of one rail at one snapshot.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RailMeasureRow {
+    pub rail: usize,
+    pub snapshot: usize,
+    /// Tonnage over the rail since the start, gross tonnes.
+    pub tonnes: f64,
+    pub axle_passages: f64,
+    pub vertical_wear_m: f64,
+    pub side_wear_m: f64,
+    pub wear_45_m: f64,
+    pub worn_area_m2: f64,
+}
+
+/// When a wheel first reached a reprofiling limit (censored when it did not within the
+/// horizon).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TimeToLimitRow {
+    pub vehicle: usize,
+    pub class: usize,
+    /// Days from the start; `None` = not reached within the horizon (right-censored).
+    pub days: Option<f64>,
+    /// Distance run until then (or until the horizon when censored), m.
+    pub distance_m: f64,
+    /// The limit(s) reached, e.g. "Sd min", or the operator interval "interval".
+    pub limit: Option<String>,
+}
+
+/// One workshop event: a vehicle's wheelsets turned (or replaced).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TurningRow {
+    pub vehicle: usize,
+    pub day: f64,
+    pub distance_m: f64,
+    /// Wheelsets turned in this visit.
+    pub wheelsets: u32,
+    /// Largest diameter loss over the vehicle's wheels, m (the cut follows the worst wheel).
+    pub diameter_loss_m: f64,
+    /// Diameter after the cut, m.
+    pub diameter_after_m: f64,
+    /// Material turned off, all wheels of the vehicle together, m³.
+    pub volume_removed_m3: f64,
+    /// Why: the limits breached, or "interval".
+    pub reason: String,
+    /// The cut went below the scrap diameter: the wheels were replaced by new ones.
+    pub scrapped: bool,
+}
+
+/// What went wrong in a sample that failed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SampleFailure {
+    /// The stage: "operation", "wheel wear", "rail wear", "measures".
+    pub stage: String,
+    pub reason: String,
+}
+
+/// Everything a successful sample contributes.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct SampleOutput {
+    pub wheel_profiles: Vec<WheelObservation>,
+    pub rail_profiles: Vec<RailObservation>,
+    pub wheel_measures: Vec<WheelMeasureRow>,
+    pub rail_measures: Vec<RailMeasureRow>,
+    pub time_to_limit: Vec<TimeToLimitRow>,
+    pub turnings: Vec<TurningRow>,
+}
+
+/// A sample's outcome.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum SampleOutcome {
+    Done(SampleOutput),
+    Failed(SampleFailure),
+}
+
+/// One Monte Carlo sample.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SampleRecord {
+    pub sample: u32,
+    pub inputs: SampledInputs,
+    pub outcome: SampleOutcome,
+}
+
+/// How the deterministic core's wear-load cache was used (for the summary and benches).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct CacheStats {
+    pub requests: u64,
+    pub computed: u64,
+}
+
+impl CacheStats {
+    pub fn hit_rate(&self) -> f64 {
+        if self.requests == 0 {
+            0.0
+        } else {
+            1.0 - self.computed as f64 / self.requests as f64
+        }
+    }
+}
+
+/// The planner's result: layout plus the records (in sample order once folded). This is
+/// also the content of a shard's partial file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PlanResult {
+    pub layout: PlanLayout,
+    /// The shard that produced these records ("1/1" for a whole run; "merged" after merge).
+    pub shard: String,
+    pub records: Vec<SampleRecord>,
+    /// Samples of the plan not run because `--max-minutes` stopped the run.
+    pub not_run: Vec<u32>,
+    pub cache: CacheStats,
+    /// Wall time of the sampling, s (not part of any table, so runs stay byte-identical).
+    pub wall_seconds: f64,
+}
