@@ -8,6 +8,7 @@ pub mod contact;
 pub mod network;
 pub mod operation;
 pub mod profile;
+pub mod run;
 pub mod simulate;
 pub mod track;
 pub mod vehicle;
@@ -22,8 +23,9 @@ use clap::{Parser, Subcommand};
 #[derive(Debug, Parser)]
 #[command(name = "railwear", version, about, long_about = None)]
 pub struct Cli {
+    /// Without a command: `railwear run` on the bundled default scenario.
     #[command(subcommand)]
-    pub command: Command,
+    pub command: Option<Command>,
 }
 
 #[derive(Debug, Subcommand)]
@@ -64,6 +66,10 @@ pub enum Command {
     /// scaled step → profile update until a mileage or tonnage, with profiles, measures and
     /// plots per step.
     Simulate(simulate::SimulateArgs),
+    /// The Monte Carlo fleet forecast of a scenario (default: the bundled Florence T1
+    /// scenario into reports/default): wheel and rail profile manifolds, maintenance
+    /// measures, time to limit, workshop load, summary.md.
+    Run(run::RunArgs),
 }
 
 /// A failed command: a user error (exit 1) or an internal one (exit 2).
@@ -100,7 +106,10 @@ impl<E: Into<anyhow::Error>> From<E> for CliError {
 
 /// Runs the parsed command.
 pub fn run(cli: Cli) -> Result<(), CliError> {
-    match cli.command {
+    let Some(command) = cli.command else {
+        return run::run(&run::RunArgs::default());
+    };
+    match command {
         Command::Profile(cmd) => profile::run(cmd),
         Command::Contact(cmd) => contact::run(cmd),
         Command::Track(cmd) => track::run(cmd),
@@ -111,5 +120,6 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Curving(args) => vehicle::curving(&args),
         Command::Dynamics(args) => vehicle::dynamics(&args),
         Command::Simulate(args) => simulate::run(&args),
+        Command::Run(args) => run::run(&args),
     }
 }

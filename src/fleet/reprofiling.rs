@@ -84,6 +84,8 @@ pub enum TurningOutcome {
 /// A checked reprofiling policy, SI.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReprofilingPolicy {
+    /// Whether EN 15313 applies (else only the operator limits).
+    pub en15313: bool,
     /// Operator limits (m), each tightening the EN value where given.
     pub operator: OperatorLimits,
     pub interval_m: Option<f64>,
@@ -181,6 +183,7 @@ impl ReprofilingPolicy {
             ));
         }
         Ok(ReprofilingPolicy {
+            en15313: spec.limits == super::spec::LimitSet::En15313,
             operator,
             interval_m,
             turning_base_loss_m: non_negative(
@@ -200,7 +203,18 @@ impl ReprofilingPolicy {
     /// The binding limits at a rolling diameter (m): the tighter of EN 15313 and the
     /// operator's at that diameter.
     pub fn limits(&self, diameter_m: f64) -> WheelLimits {
-        let en = en15313_limits(diameter_m);
+        let en = if self.en15313 {
+            en15313_limits(diameter_m)
+        } else {
+            // No standard limit: each measure is bounded by the operator's value alone.
+            WheelLimits {
+                sh_min: 0.0,
+                sh_max: f64::INFINITY,
+                sd_min: 0.0,
+                sd_max: f64::INFINITY,
+                qr_min: 0.0,
+            }
+        };
         let o = &self.operator;
         WheelLimits {
             sh_min: o.sh_min.map_or(en.sh_min, |v| v.max(en.sh_min)),

@@ -266,6 +266,9 @@ pub struct OtherTrafficSpec {
 pub enum LimitSet {
     /// EN 15313 as tabulated in seed 002 Fig. 7.
     En15313,
+    /// Only the operator's own limits of the file (`sd_min_mm`, …; a limit not given does
+    /// not apply): light rail and trams follow their operators' rules rather than EN 15313.
+    Operator,
 }
 
 /// `[reprofiling]`.

@@ -289,6 +289,15 @@ pub struct SampleRecord {
 pub struct CacheStats {
     pub requests: u64,
     pub computed: u64,
+    /// Largest equilibrium residual accepted in a steady-curving solve (over the weight).
+    #[serde(default)]
+    pub worst_residual: f64,
+    /// Solves that stalled and reused their cell's loads of the previous state.
+    #[serde(default)]
+    pub reused_solves: u64,
+    /// Wide-curve cells without an equilibrium, taken as unworn.
+    #[serde(default)]
+    pub unworn_cells: u64,
 }
 
 impl CacheStats {

@@ -51,6 +51,9 @@ pub struct ScenarioSpec {
     pub run: RunSpec,
     #[serde(default)]
     pub virtual_track: Option<VirtualTrackSpec>,
+    /// The planner's settings (documented in [`crate::planner::settings`]).
+    #[serde(default)]
+    pub planner: Option<crate::planner::settings::PlannerSpec>,
 }
 
 /// `[scenario]`.
@@ -139,6 +142,8 @@ pub enum ScenarioError {
         reason: &'static str,
     },
     #[error(transparent)]
+    Planner(#[from] crate::planner::settings::PlannerSettingsError),
+    #[error(transparent)]
     Network(#[from] NetworkFileError),
     #[error(transparent)]
     Fleet(#[from] FleetFileError),
@@ -176,6 +181,7 @@ pub struct Scenario {
     pub run: RunSpec,
     pub virtual_track: VirtualTrackOptions,
     pub case: OperationalCase,
+    pub planner: crate::planner::settings::PlannerSettings,
 }
 
 /// One Monte Carlo sample of operation: the histories and what they put on the rails.
@@ -215,6 +221,11 @@ impl Scenario {
                 reason: "the horizon must be at least one day",
             });
         }
+        let planner = crate::planner::settings::PlannerSettings::from_spec(
+            &spec.planner.clone().unwrap_or_default(),
+            spec.run.horizon_days as f64,
+            label,
+        )?;
         let network = Network::load(&base.join(&spec.scenario.network))?;
         let fleet = Fleet::load(&base.join(&spec.scenario.fleet))?;
         let fleet_path = fleet.source.clone();
@@ -270,6 +281,7 @@ impl Scenario {
             run: spec.run,
             virtual_track,
             case,
+            planner,
         })
     }
 

@@ -71,9 +71,62 @@ pub struct DynamicsWearProvider<'a> {
     pub rtol: f64,
     pub cache: TableCache,
     pub log: Vec<ProviderCall>,
+    patch: PatchWear,
+}
+
+/// Strip depths of contact-history patches under a law (scratch buffers reused, so the hot
+/// loop does not allocate once warm). Shared by this provider and the planner's
+/// quasi-static core.
+#[derive(Debug, Default)]
+pub struct PatchWear {
     local: LocalSolution,
-    strips: Vec<StripWear>,
     lateral: Vec<LateralLoad>,
+    /// The strips of the last patch.
+    pub strips: Vec<StripWear>,
+}
+
+impl PatchWear {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Strip depths of one patch into `self.strips`: the patch's local solution by FASTSIM or
+    /// FaStrip, then local laws per element or global laws spread by the lateral load.
+    pub fn compute(
+        &mut self,
+        law: &WearLaw,
+        model: &LocalPatchModel,
+        material: crate::contact::Material,
+        r: &ContactRecord,
+    ) -> Result<(), EvolutionError> {
+        let problem = PatchProblem {
+            a: r.a_m,
+            b: r.b_m,
+            normal_force: r.normal_force_n,
+            creepage: r.creepage,
+            friction: r.friction,
+            material,
+            rolling_speed: r.speed_mps,
+        };
+        let forces = match model {
+            LocalPatchModel::Fastsim(o) => fastsim(&problem, o, &mut self.local),
+            LocalPatchModel::Fastrip(o) => fastrip(&problem, o, &mut self.local),
+        }
+        .map_err(|e| EvolutionError::Provider(format!("patch at {:.2} m: {e}", r.distance_m)))?;
+        if law.is_local() {
+            local_strip_wear(law, &self.local, r.speed_mps, &mut self.strips);
+        } else {
+            local_lateral_load(&self.local, &mut self.lateral);
+            let global = GlobalPatch {
+                normal_force: r.normal_force_n,
+                forces,
+                creepage: r.creepage,
+                contact_angle: r.contact_angle_rad,
+            };
+            global_strip_wear(law, &global, &self.lateral, &mut self.strips);
+        }
+        Ok(())
+    }
 }
 
 impl<'a> DynamicsWearProvider<'a> {
@@ -102,9 +155,7 @@ impl<'a> DynamicsWearProvider<'a> {
             rtol: 1e-4,
             cache: TableCache::new(),
             log: Vec::new(),
-            local: LocalSolution::new(),
-            strips: Vec::new(),
-            lateral: Vec::new(),
+            patch: PatchWear::new(),
         }
     }
 
@@ -135,37 +186,6 @@ impl<'a> DynamicsWearProvider<'a> {
         Ok(result.contacts)
     }
 
-    /// Strip depths of one patch into `self.strips`.
-    fn patch_wear(&mut self, r: &ContactRecord) -> Result<(), EvolutionError> {
-        let problem = PatchProblem {
-            a: r.a_m,
-            b: r.b_m,
-            normal_force: r.normal_force_n,
-            creepage: r.creepage,
-            friction: r.friction,
-            material: self.settings.material,
-            rolling_speed: r.speed_mps,
-        };
-        let forces = match &self.local_model {
-            LocalPatchModel::Fastsim(o) => fastsim(&problem, o, &mut self.local),
-            LocalPatchModel::Fastrip(o) => fastrip(&problem, o, &mut self.local),
-        }
-        .map_err(|e| EvolutionError::Provider(format!("patch at {:.2} m: {e}", r.distance_m)))?;
-        if self.law.is_local() {
-            local_strip_wear(&self.law, &self.local, r.speed_mps, &mut self.strips);
-        } else {
-            local_lateral_load(&self.local, &mut self.lateral);
-            let global = GlobalPatch {
-                normal_force: r.normal_force_n,
-                forces,
-                creepage: r.creepage,
-                contact_angle: r.contact_angle_rad,
-            };
-            global_strip_wear(&self.law, &global, &self.lateral, &mut self.strips);
-        }
-        Ok(())
-    }
-
     /// Wear loads of one contact history.
     fn history_loads(
         &mut self,
@@ -190,9 +210,10 @@ impl<'a> DynamicsWearProvider<'a> {
                 last_sample = r.distance_m;
             }
             let Some(side) = r.side else { continue };
-            self.patch_wear(r)?;
+            self.patch
+                .compute(&self.law, &self.local_model, self.settings.material, r)?;
             let placed = PlacedPatch {
-                strips: &self.strips,
+                strips: &self.patch.strips,
                 s_wheel: r.s_wheel_m,
                 s_rail: r.s_rail_m,
                 sign: side.sign(),

@@ -130,6 +130,10 @@ pub struct CurvingSolution {
     pub body_centripetal_n: f64,
     #[serde(skip)]
     pub wheel_lateral_n: f64,
+    /// The loaded patches of every wheelset in the replay schema (distance 0), for wear
+    /// (not part of the `curving --json` output, whose per-wheel patches carry the same).
+    #[serde(skip)]
+    pub contacts: Vec<crate::vehicle::record::ContactRecord>,
 }
 
 /// A circular track for the vehicle, and the reference station that centres it.
@@ -176,6 +180,56 @@ pub fn steady_curving(
         }
     };
     solver.solution(case, q)
+}
+
+/// As [`steady_curving`], but when Newton stalls (non-smooth contact: a flange contact
+/// switching on and off between iterates) the best iterate is accepted if its residual is
+/// below `accept` (largest generalised-force imbalance over the vehicle weight); without
+/// `allow_settling` the time-domain settling run that [`steady_curving`] falls back on is
+/// skipped; `start` (positions of a nearby equilibrium) replaces the staged start from the
+/// centred vehicle. The solution's `residual` is the one reached.
+pub fn steady_curving_within(
+    model: &VehicleModel,
+    contacts: &VehicleContacts,
+    case: &CurvingCase,
+    settings: &DynamicsSettings,
+    accept: f64,
+    allow_settling: bool,
+    start: Option<&DVector<f64>>,
+) -> Result<CurvingSolution, DynamicsError> {
+    DynamicsError::positive("curve radius |R| (m)", case.radius_m.abs())?;
+    DynamicsError::positive("speed (m/s)", case.speed_mps)?;
+    let mut settings = settings.clone();
+    settings.speed_mps = case.speed_mps;
+    let (track, station) = arc_track(model, case, 0.0)?;
+    let mut solver = Newton::new(model, contacts, &track, settings.clone(), station)?;
+    let n = solver.system.layout.positions;
+    let first = match start {
+        // A warm start (the equilibrium of a nearby state): the full solve directly.
+        Some(q) if q.len() == n => solver.solve(q.clone()),
+        _ => solver.solve_staged(DVector::zeros(n)),
+    };
+    let strict = match first {
+        Ok(q) => Ok(q),
+        // A stalled Newton close enough: accept it without the (costly) settling run.
+        Err(e) if !allow_settling || solver.best.as_ref().is_some_and(|(b, _)| *b < accept) => {
+            Err(e)
+        }
+        Err(_) => {
+            let settled = settle(model, contacts, case, &settings)?;
+            solver.solve(settled)
+        }
+    };
+    let (q, norm) = match strict {
+        Ok(q) => (q, solver.residual_norm),
+        Err(e) => match solver.best.take() {
+            Some((norm, q)) if norm < accept => (q, norm),
+            _ => return Err(e),
+        },
+    };
+    let mut solution = solver.solution(case, q)?;
+    solution.residual = norm;
+    Ok(solution)
 }
 
 /// Runs the vehicle into the curve through a transition (curvature and cant ramped over
@@ -248,6 +302,8 @@ struct Newton<'a> {
     pub evaluations: usize,
     pub iterations: usize,
     pub residual_norm: f64,
+    /// The positions with the smallest residual seen, and that residual.
+    best: Option<(f64, DVector<f64>)>,
 }
 
 impl<'a> Newton<'a> {
@@ -284,6 +340,7 @@ impl<'a> Newton<'a> {
             system,
             iterations: 0,
             residual_norm: f64::INFINITY,
+            best: None,
         })
     }
 
@@ -322,6 +379,8 @@ impl<'a> Newton<'a> {
         }
         let bodies = self.solve(q.clone());
         self.frozen.iter_mut().for_each(|f| *f = false);
+        // Residuals with frozen wheelsets are not the vehicle's: forget their best.
+        self.best = None;
         self.solve(bodies.unwrap_or(q))
     }
 
@@ -340,6 +399,9 @@ impl<'a> Newton<'a> {
         for iteration in 0..MAX_NEWTON_ITERATIONS {
             self.iterations = iteration;
             self.residual_norm = norm;
+            if self.best.as_ref().is_none_or(|(b, _)| norm < *b) {
+                self.best = Some((norm, q.clone()));
+            }
             if norm < RESIDUAL_TOLERANCE {
                 return Ok(q);
             }
@@ -553,7 +615,12 @@ impl<'a> Newton<'a> {
             -outward * apparent_lateral(f, v) + outward * GRAVITY_MPS2 * f.roll
         });
         let cant_base = self.system.track.cant_base_m();
+        let mut contacts = Vec::new();
+        for (w, st) in self.system.wheelsets().iter().enumerate() {
+            crate::vehicle::record::contact_records(0.0, w, st, &mut contacts);
+        }
         Ok(CurvingSolution {
+            contacts,
             wheelsets,
             carbody_lateral_acc_mps2,
             cant_deficiency_mm: (cant_base * v * v / (GRAVITY_MPS2 * case.radius_m.abs())

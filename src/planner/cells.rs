@@ -1,0 +1,196 @@
+//! Load cells: the distinct steady-curving situations a vehicle type meets on the network,
+//! with the share of its running each stands for, and the representative curve of each
+//! rail.
+//!
+//! * **Wheel cells**: every constant-curvature piece ([`crate::network::Piece`]) a vehicle
+//!   runs, keyed by radius band ([`crate::operation::CURVE_BANDS_M`]), hand relative
+//!   to the direction of travel, the rails and the vehicle's leading end. The cell carries
+//!   the length-weighted mean curvature, cant and speed of its pieces and its share of the
+//!   type's total distance. Pieces wider than
+//!   [`STRAIGHT_RADIUS_M`] count as straight: their quasi-static creepages vanish, and so
+//!   does their wear (hunting and irregularity wear on straight track need the time-domain
+//!   dynamics of `railwear simulate`; see the planner's summary).
+//! * **Exposure**: the shares come from a reference operation sample — the scenario's
+//!   operation sampled over the horizon with the sample index [`REFERENCE_SAMPLE`] (a stream
+//!   no Monte Carlo sample uses) — so they are the same for every sample and every shard.
+//!   Each sample's own history gives each vehicle's distance day by day.
+//! * **Rail cells**: each (section, track) is represented by its tightest piece — the place
+//!   of the largest rail wear, as the seeds model a curve by its circular part — run in the
+//!   track's direction at its line speed, with the leading-end shares of the reference
+//!   sample.
+
+use std::collections::BTreeMap;
+
+use crate::network::{Direction, Network, TrackUse};
+use crate::operation::{curve_class_of, LeadingEnd, VehicleHistory};
+
+// Radius bins are the curve bands of wheel km (`CURVE_BANDS_M`, doubling from 50 m): each
+// steady-curving solve costs ≈ 10–100 ms for a six-axle tram, and seed 002 Table 1 classes
+// its network as coarsely. Each cell carries its pieces' length-weighted mean curvature,
+// cant and speed.
+/// Radius above which a piece counts as straight, m (the virtual track's straight limit of
+/// seed 002 Table 1 is 10 000 m; 3000 m keeps only curves whose quasi-static wear matters —
+/// the T-gamma threshold is not reached by a coach wheelset above ≈ 3000 m).
+pub const STRAIGHT_RADIUS_M: f64 = 3000.0;
+/// Sample index of the reference operation sample.
+pub const REFERENCE_SAMPLE: u32 = u32::MAX;
+
+/// One steady-curving situation of a vehicle type.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WheelCell {
+    /// Signed radius, m: > 0 a curve to the left of the direction of travel.
+    pub radius_m: f64,
+    /// Raise of the outer rail, m.
+    pub cant_m: f64,
+    pub speed_mps: f64,
+    pub leading: LeadingEnd,
+    /// Rail profile files left and right of the direction of travel.
+    pub rails: [std::path::PathBuf; 2],
+    /// Share of the type's total distance run in this cell.
+    pub share: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord)]
+struct CellKey {
+    rails: [std::path::PathBuf; 2],
+    radius_bin: i32,
+    left: bool,
+    leading_two: bool,
+}
+
+#[derive(Debug, Clone, Copy, Default)]
+struct CellSum {
+    length: f64,
+    curvature_length: f64,
+    cant_length: f64,
+    speed_length: f64,
+}
+
+/// Wheel cells of one vehicle type from the reference histories of its vehicles.
+pub fn wheel_cells(network: &Network, histories: &[&VehicleHistory]) -> Vec<WheelCell> {
+    let mut sums: BTreeMap<CellKey, CellSum> = BTreeMap::new();
+    let mut total = 0.0;
+    for h in histories {
+        for run in &h.runs {
+            let section = network.section(run.section as usize);
+            let speed = section.speed_mps(run.direction);
+            for p in section.pieces() {
+                total += p.length_m;
+                let radius = p.radius_m();
+                if radius > STRAIGHT_RADIUS_M {
+                    continue;
+                }
+                // Curvature relative to travel: reverse running flips the hand.
+                let k = match run.direction {
+                    Direction::Forward => p.curvature_per_m,
+                    Direction::Reverse => -p.curvature_per_m,
+                };
+                let key = CellKey {
+                    rails: travel_rails(section, run.direction),
+                    radius_bin: curve_class_of(radius) as i32,
+                    left: k > 0.0,
+                    leading_two: run.leading_end == LeadingEnd::Two,
+                };
+                let s = sums.entry(key).or_default();
+                s.length += p.length_m;
+                s.curvature_length += k.abs() * p.length_m;
+                s.cant_length += p.cant_outer_m() * p.length_m;
+                s.speed_length += speed * p.length_m;
+            }
+        }
+    }
+    if total <= 0.0 {
+        return Vec::new();
+    }
+    sums.iter()
+        .map(|(key, s)| {
+            let curvature = s.curvature_length / s.length;
+            let sign = if key.left { 1.0 } else { -1.0 };
+            WheelCell {
+                radius_m: sign / curvature,
+                cant_m: s.cant_length / s.length,
+                speed_mps: s.speed_length / s.length,
+                leading: if key.leading_two {
+                    LeadingEnd::Two
+                } else {
+                    LeadingEnd::One
+                },
+                rails: key.rails.clone(),
+                share: s.length / total,
+            }
+        })
+        .collect()
+}
+
+/// Rail profile files left and right of the direction of travel.
+pub fn travel_rails(
+    section: &crate::network::TrackSection,
+    direction: Direction,
+) -> [std::path::PathBuf; 2] {
+    let [left, right] = &section.rails;
+    match direction {
+        Direction::Forward => [left.profile.clone(), right.profile.clone()],
+        Direction::Reverse => [right.profile.clone(), left.profile.clone()],
+    }
+}
+
+/// The representative curve of one track of a section.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RailCell {
+    pub section: usize,
+    pub track: TrackUse,
+    /// Direction the track is run in (a single track: forward).
+    pub direction: Direction,
+    /// Signed radius relative to the direction of travel, m (`None`: straight section).
+    pub radius_m: Option<f64>,
+    pub cant_m: f64,
+    pub speed_mps: f64,
+    /// Share of traversals with end 2 leading, from the reference sample.
+    pub leading_two_share: f64,
+}
+
+/// Rail cells of every (section, track) of the network.
+pub fn rail_cells(network: &Network, reference: &[VehicleHistory]) -> Vec<RailCell> {
+    let mut out = Vec::new();
+    for (i, section) in network.sections().iter().enumerate() {
+        for &track in section.tracks() {
+            let direction = match track {
+                TrackUse::ReverseTrack => Direction::Reverse,
+                _ => Direction::Forward,
+            };
+            let tightest = section
+                .pieces()
+                .iter()
+                .filter(|p| p.radius_m() <= STRAIGHT_RADIUS_M)
+                .max_by(|a, b| a.curvature_per_m.abs().total_cmp(&b.curvature_per_m.abs()));
+            let radius_m = tightest.map(|p| {
+                let k = match direction {
+                    Direction::Forward => p.curvature_per_m,
+                    Direction::Reverse => -p.curvature_per_m,
+                };
+                1.0 / k
+            });
+            let (mut two, mut all) = (0.0, 0.0);
+            for h in reference {
+                for r in h.runs.iter().filter(|r| r.section as usize == i) {
+                    if section.track_use(r.direction) == track {
+                        all += 1.0;
+                        if r.leading_end == LeadingEnd::Two {
+                            two += 1.0;
+                        }
+                    }
+                }
+            }
+            out.push(RailCell {
+                section: i,
+                track,
+                direction,
+                radius_m,
+                cant_m: tightest.map_or(0.0, |p| p.cant_outer_m()),
+                speed_mps: section.speed_mps(direction),
+                leading_two_share: if all > 0.0 { two / all } else { 0.5 },
+            });
+        }
+    }
+    out
+}

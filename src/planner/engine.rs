@@ -1,0 +1,690 @@
+//! The planner run: from a loaded scenario to a [`PlanResult`].
+//!
+//! 1. **Layout**: wheel position classes (vehicle type × axle × side) with grids on their
+//!    initial profiles, rails (section × track × side) with grids on theirs, vehicles,
+//!    snapshot times — fixed by the scenario, so every shard has the same.
+//! 2. **Load cells** from the reference operation sample ([`crate::planner::cells`]).
+//! 3. **Trajectories** ([`crate::planner::trajectory`]): one per (vehicle start set,
+//!    friction state) and per (distinct rail curve, friction state), created empty and
+//!    extended on demand by the samples — the wear-load cache. Their states are a pure
+//!    function of their inputs, whichever sample or thread extends them first, so results do
+//!    not depend on the thread count.
+//! 4. **Samples** in parallel (rayon, `--threads`), collected in sample order; a sample that
+//!    starts after `--max-minutes` is not run and is listed in `not_run`.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Mutex;
+use std::time::Instant;
+
+use rayon::prelude::*;
+
+use crate::fleet::InitialProfile;
+use crate::network::{Direction, RailSide, TrackUse};
+use crate::operation::{LeadingEnd, SampleSettings};
+use crate::planner::cells::{rail_cells, travel_rails, wheel_cells, RailCell, REFERENCE_SAMPLE};
+use crate::planner::quasi_static::{CurveCase, QuasiStaticCore};
+use crate::planner::record::{
+    CacheStats, PlanLayout, PlanResult, ProfileGrid, RailInfo, SampleRecord, VehicleInfo,
+    WheelClassInfo,
+};
+use crate::planner::sample::{run_sample, SampleContext, Trajectories};
+use crate::planner::shard::Shard;
+use crate::planner::trajectory::{
+    RailTraffic, RailTrajectory, StepSettings, WeightedCell, WheelTrajectory,
+};
+use crate::profile::io::{read_profile, ReadOptions};
+use crate::profile::{Profile, ProfileKind};
+use crate::scenario::Scenario;
+use crate::vehicle::setup::Rails;
+use crate::vehicle::VehicleModel;
+use crate::wear::Smoothing;
+
+/// How to run a plan.
+#[derive(Debug, Clone)]
+pub struct PlanOptions {
+    pub samples: u32,
+    pub seed: u64,
+    /// Worker threads (`None`: rayon's default, one per core).
+    pub threads: Option<usize>,
+    pub shard: Shard,
+    pub max_minutes: Option<f64>,
+    pub progress: bool,
+}
+
+/// A plan that cannot start.
+#[derive(Debug, thiserror::Error)]
+pub enum PlannerError {
+    #[error("{file}: {message}")]
+    Input { file: PathBuf, message: String },
+    #[error("the scenario has no vehicles simulated wheel by wheel (fleet.vehicle_series): nothing to forecast")]
+    NoVehicles,
+    #[error("vehicle type {vehicle_type}: its model {model} has {model_axles} wheelsets, the fleet says {fleet_axles} axles")]
+    AxleMismatch {
+        vehicle_type: String,
+        model: PathBuf,
+        model_axles: usize,
+        fleet_axles: u32,
+    },
+    #[error("reference operation sample: {0}")]
+    Operation(String),
+    #[error("cannot set up the wear trajectories: {0}")]
+    Setup(String),
+    #[error("cannot start {0} worker threads: {1}")]
+    Threads(usize, String),
+}
+
+/// Profiles read once per file.
+struct ProfileFiles(HashMap<PathBuf, Profile>);
+
+impl ProfileFiles {
+    fn get(&mut self, path: &Path, kind: ProfileKind) -> Result<Profile, PlannerError> {
+        if let Some(p) = self.0.get(path) {
+            return Ok(p.clone());
+        }
+        let options = ReadOptions {
+            kind: Some(kind),
+            ..Default::default()
+        };
+        let p = read_profile(path, options)
+            .map_err(|e| PlannerError::Input {
+                file: path.to_path_buf(),
+                message: e.to_string(),
+            })?
+            .profile;
+        self.0.insert(path.to_path_buf(), p.clone());
+        Ok(p)
+    }
+}
+
+/// Everything built before the samples run.
+struct Prepared {
+    layout: PlanLayout,
+    models: Vec<VehicleModel>,
+    /// Distinct initial wheel sets: (vehicle type, profiles in fleet order).
+    start_sets: Vec<(usize, Vec<Profile>)>,
+    vehicle_set: Vec<usize>,
+    set_grids: Vec<Vec<ProfileGrid>>,
+    wheel_cells: Vec<Vec<WeightedCellSpec>>,
+    rail_specs: Vec<RailSpec>,
+    rail_of: Vec<(usize, usize)>,
+    rail_track: Vec<(usize, usize)>,
+    initial_sd_m: Vec<Vec<f64>>,
+    wheel_width_m: Vec<Vec<f64>>,
+    wheel_class: Vec<Vec<usize>>,
+}
+
+/// A wheel cell with its rails loaded.
+#[derive(Debug, Clone)]
+struct WeightedCellSpec {
+    radius_m: f64,
+    cant_m: f64,
+    speed_mps: f64,
+    leading: LeadingEnd,
+    rails: Rails,
+    share: f64,
+}
+
+/// A distinct rail curve: geometry, rails, traffic mix.
+#[derive(Debug, Clone)]
+struct RailSpec {
+    cell: RailCell,
+    rails: Rails,
+    grids: [ProfileGrid; 2],
+    /// (vehicle type, start set used as its wheels, axle share).
+    mix: Vec<(usize, usize, f64)>,
+}
+
+fn rails_of(files: &mut ProfileFiles, paths: &[PathBuf; 2], gauge_m: f64) -> Result<Rails, PlannerError> {
+    Ok(Rails {
+        profiles: [
+            files.get(&paths[0], ProfileKind::Rail)?,
+            files.get(&paths[1], ProfileKind::Rail)?,
+        ],
+        gauge_m,
+        inclination: Rails::standard().inclination,
+    })
+}
+
+fn width_m(p: &Profile) -> f64 {
+    let ys = p.points().iter().map(|q| q.x);
+    let (lo, hi) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| (a.min(y), b.max(y)));
+    hi - lo
+}
+
+fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, PlannerError> {
+    let fleet = &scenario.fleet;
+    if fleet.vehicles.is_empty() {
+        return Err(PlannerError::NoVehicles);
+    }
+    let mut files = ProfileFiles(HashMap::new());
+    let mut models = Vec::new();
+    for vt in &fleet.vehicle_types {
+        let m = VehicleModel::load(&vt.model).map_err(|e| PlannerError::Input {
+            file: vt.model.clone(),
+            message: e.to_string(),
+        })?;
+        if m.wheelsets.len() != vt.axles as usize {
+            return Err(PlannerError::AxleMismatch {
+                vehicle_type: vt.id.clone(),
+                model: vt.model.clone(),
+                model_axles: m.wheelsets.len(),
+                fleet_axles: vt.axles,
+            });
+        }
+        models.push(m);
+    }
+    // Initial wheel sets, their grids, and the wheel position classes.
+    let mut start_sets: Vec<(usize, Vec<Profile>)> = Vec::new();
+    let mut set_paths: Vec<(usize, Vec<PathBuf>)> = Vec::new();
+    let mut vehicle_set = Vec::new();
+    let mut initial_sd_m = Vec::new();
+    let mut wheel_width_m = Vec::new();
+    for v in &fleet.vehicles {
+        let paths: Vec<PathBuf> = v
+            .wheels
+            .iter()
+            .map(|w| match &w.initial {
+                InitialProfile::Class(c) => fleet.wheel_classes[*c].profile.clone(),
+                InitialProfile::File(p) => p.clone(),
+            })
+            .collect();
+        let key = (v.vehicle_type, paths.clone());
+        let set = match set_paths.iter().position(|k| *k == key) {
+            Some(i) => i,
+            None => {
+                let profiles = paths
+                    .iter()
+                    .map(|p| files.get(p, ProfileKind::Wheel))
+                    .collect::<Result<Vec<_>, _>>()?;
+                set_paths.push(key);
+                start_sets.push((v.vehicle_type, profiles));
+                start_sets.len() - 1
+            }
+        };
+        vehicle_set.push(set);
+        let profiles = &start_sets[set].1;
+        let mut sd = Vec::new();
+        for (p, path) in profiles.iter().zip(&paths) {
+            let m = crate::profile::measures::wheel_measures(p).map_err(|e| PlannerError::Input {
+                file: path.clone(),
+                message: format!("wheel measures of the initial profile: {e}"),
+            })?;
+            sd.push(m.flange_thickness);
+            let breaches = fleet.reprofiling.breaches(&m, v.wheels.first().map_or(0.0, |w| w.diameter_m));
+            if let Some(b) = breaches.first() {
+                return Err(PlannerError::Input {
+                    file: fleet.source.clone(),
+                    message: format!(
+                        "vehicle {}: its initial wheel profile {} is already outside the reprofiling limits ({} = {:.2} mm, limit {:.2} mm); set [reprofiling] limits for this profile",
+                        v.id,
+                        path.display(),
+                        b.measure,
+                        b.value * 1e3,
+                        b.limit * 1e3
+                    ),
+                });
+            }
+        }
+        initial_sd_m.push(sd);
+        wheel_width_m.push(profiles.iter().map(width_m).collect());
+    }
+    let grid_points = scenario.planner.grid_points;
+    let set_grids: Vec<Vec<ProfileGrid>> = start_sets
+        .iter()
+        .map(|(_, ps)| ps.iter().map(|p| ProfileGrid::on(p, grid_points)).collect())
+        .collect();
+    let mut wheel_classes = Vec::new();
+    let mut class_index: HashMap<(usize, usize), usize> = HashMap::new();
+    let mut wheel_class = Vec::new();
+    let mut vehicles = Vec::new();
+    for (vi, v) in fleet.vehicles.iter().enumerate() {
+        let vt = &fleet.vehicle_types[v.vehicle_type];
+        let mut classes = Vec::new();
+        for (w, wheel) in v.wheels.iter().enumerate() {
+            let idx = *class_index.entry((v.vehicle_type, w)).or_insert_with(|| {
+                wheel_classes.push(WheelClassInfo {
+                    label: format!("{}/axle{}/{}", vt.id, wheel.axle, wheel.side.name()),
+                    vehicle_type: vt.id.clone(),
+                    axle: wheel.axle,
+                    side: wheel.side.name().to_string(),
+                    grid: set_grids[vehicle_set[vi]][w].clone(),
+                });
+                wheel_classes.len() - 1
+            });
+            classes.push(idx);
+        }
+        vehicles.push(VehicleInfo {
+            id: v.id.clone(),
+            vehicle_type: vt.id.clone(),
+            wheel_classes: classes.clone(),
+            initial_diameter_m: v.wheels.first().map_or(0.0, |w| w.diameter_m),
+        });
+        wheel_class.push(classes);
+    }
+    // Reference exposure.
+    let reference = scenario
+        .sample_operation(SampleSettings {
+            seed: options.seed,
+            sample: REFERENCE_SAMPLE,
+            horizon_days: scenario.run.horizon_days,
+        })
+        .map_err(|e| PlannerError::Operation(e.to_string()))?;
+    let gauge_of = |section: usize| scenario.network.section(section).geometry.nominal_gauge_m();
+    let mut wheel_cells_by_type = Vec::new();
+    for t in 0..fleet.vehicle_types.len() {
+        let hs: Vec<_> = reference
+            .histories
+            .iter()
+            .filter(|h| fleet.vehicles[h.vehicle].vehicle_type == t)
+            .collect();
+        let mut specs = Vec::new();
+        for c in wheel_cells(&scenario.network, &hs) {
+            specs.push(WeightedCellSpec {
+                radius_m: c.radius_m,
+                cant_m: c.cant_m,
+                speed_mps: c.speed_mps,
+                leading: c.leading,
+                rails: rails_of(&mut files, &c.rails, gauge_of(0))?,
+                share: c.share,
+            });
+        }
+        wheel_cells_by_type.push(specs);
+    }
+    // Rails of the layout and their distinct curves.
+    let mut rails_info = Vec::new();
+    let mut rail_of = Vec::new();
+    let mut rail_track = Vec::new();
+    let mut rail_specs: Vec<RailSpec> = Vec::new();
+    let mut rail_keys: Vec<String> = Vec::new();
+    for cell in rail_cells(&scenario.network, &reference.histories) {
+        let section = scenario.network.section(cell.section);
+        let paths = travel_rails(section, cell.direction);
+        let rails = rails_of(&mut files, &paths, gauge_of(cell.section))?;
+        let mix = traffic_mix(scenario, &reference.histories, &cell, &vehicle_set);
+        // Curves of one radius band, hand, cant (to 10 mm) and speed (to 5 km/h) share a
+        // rail trajectory (the first one's geometry): the rail-side analogue of the wheel
+        // cells' bands.
+        let key = format!(
+            "{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}",
+            cell.radius_m
+                .map(|r| (crate::operation::curve_class_of(r.abs()), r > 0.0)),
+            (cell.cant_m / 0.010).round() as i64,
+            (cell.speed_mps * 3.6 / 5.0).round() as i64,
+            (cell.leading_two_share * 10.0).round() as i64,
+            paths,
+            rails.gauge_m.to_bits(),
+            mix.iter().map(|m| (m.0, m.1, m.2.to_bits())).collect::<Vec<_>>()
+        );
+        let spec_index = match rail_keys.iter().position(|k| *k == key) {
+            Some(i) => i,
+            None => {
+                let grids = [
+                    ProfileGrid::on(&rails.profiles[0], grid_points),
+                    ProfileGrid::on(&rails.profiles[1], grid_points),
+                ];
+                rail_specs.push(RailSpec {
+                    cell,
+                    rails: rails.clone(),
+                    grids,
+                    mix,
+                });
+                rail_keys.push(key);
+                rail_specs.len() - 1
+            }
+        };
+        for side in [RailSide::Left, RailSide::Right] {
+            // Index of this section rail among the rails left/right of travel.
+            let travel_index = match (cell.direction, side) {
+                (Direction::Forward, RailSide::Left) | (Direction::Reverse, RailSide::Right) => 0,
+                _ => 1,
+            };
+            let track_name = match cell.track {
+                TrackUse::Single => "single",
+                TrackUse::ForwardTrack => "up",
+                TrackUse::ReverseTrack => "down",
+            };
+            rails_info.push(RailInfo {
+                label: format!("{}/{}/{}", section.id, track_name, side.name()),
+                section: section.id.clone(),
+                track: track_name.into(),
+                side: side.name().into(),
+                min_radius_m: cell.radius_m.map(f64::abs),
+                grid: rail_specs[spec_index].grids[travel_index].clone(),
+            });
+            rail_of.push((spec_index, travel_index));
+            rail_track.push((cell.section, cell.track.index()));
+        }
+    }
+    let p = &scenario.planner;
+    let layout = PlanLayout {
+        scenario: scenario.name.clone(),
+        scenario_file: scenario.source.display().to_string(),
+        seed: options.seed,
+        samples: options.samples,
+        horizon_days: scenario.run.horizon_days as f64,
+        snapshot_days: p.snapshot_days.clone(),
+        wheel_classes,
+        rails: rails_info,
+        vehicles,
+        sampled_inputs: vec![
+            "operation history per sample (semi-Markov routing, sojourns, payloads)".into(),
+            format!(
+                "friction state per sample from the collective {}",
+                p.friction
+                    .iter()
+                    .map(|(m, w)| format!("μ {m:.2} (p {w:.2})"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+            format!("wear-coefficient factor per sample, log-normal, median 1, log-sd {}", p.wear_log_sd),
+        ],
+        settings: vec![
+            ("wear law".into(), format!("{:?}", p.wear_law)),
+            ("step".into(), format!("{:?}", p.step)),
+            ("profile nodes (wheel, rail)".into(), format!("{}, {}", p.wheel_nodes, p.rail_nodes)),
+            ("grid points".into(), p.grid_points.to_string()),
+            (
+                "load cells".into(),
+                format!(
+                    "{} wheel cells ({}), {} distinct rail curves",
+                    wheel_cells_by_type.iter().map(Vec::len).sum::<usize>(),
+                    wheel_cells_by_type
+                        .iter()
+                        .zip(&fleet.vehicle_types)
+                        .map(|(c, t)| format!("{}: {}", t.id, c.len()))
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                    rail_specs.iter().filter(|s| s.cell.radius_m.is_some()).count()
+                ),
+            ),
+            ("loads".into(), "quasi-static curving per load cell; straight track (R > 3000 m) without wear".into()),
+            ("coupling".into(), "wheels wear against the nominal rails; rails against the fleet's initial wheels".into()),
+        ],
+    };
+    Ok(Prepared {
+        layout,
+        models,
+        start_sets,
+        vehicle_set,
+        set_grids,
+        wheel_cells: wheel_cells_by_type,
+        rail_specs,
+        rail_of,
+        rail_track,
+        initial_sd_m,
+        wheel_width_m,
+        wheel_class,
+    })
+}
+
+/// Axle shares of the vehicle types on a track in the reference sample, each type with the
+/// start set of its first vehicle as its wheels.
+fn traffic_mix(
+    scenario: &Scenario,
+    reference: &[crate::operation::VehicleHistory],
+    cell: &RailCell,
+    vehicle_set: &[usize],
+) -> Vec<(usize, usize, f64)> {
+    let fleet = &scenario.fleet;
+    let section = scenario.network.section(cell.section);
+    let mut axles = vec![0.0; fleet.vehicle_types.len()];
+    for h in reference {
+        let t = fleet.vehicles[h.vehicle].vehicle_type;
+        let n = h
+            .runs
+            .iter()
+            .filter(|r| r.section as usize == cell.section && section.track_use(r.direction) == cell.track)
+            .count();
+        axles[t] += n as f64 * f64::from(fleet.vehicle_types[t].axles);
+    }
+    let total: f64 = axles.iter().sum();
+    (0..axles.len())
+        .filter(|&t| axles[t] > 0.0)
+        .filter_map(|t| {
+            let v = fleet.vehicles.iter().position(|v| v.vehicle_type == t)?;
+            Some((t, vehicle_set[v], axles[t] / total))
+        })
+        .collect()
+}
+
+fn step_settings(scenario: &Scenario) -> StepSettings {
+    StepSettings {
+        step: scenario.planner.step,
+        smoothing: Smoothing::default(),
+        wheel_nodes: scenario.planner.wheel_nodes,
+        rail_nodes: scenario.planner.rail_nodes,
+    }
+}
+
+fn build_trajectories<'a>(
+    scenario: &Scenario,
+    p: &'a Prepared,
+) -> Result<Trajectories<'a>, PlannerError> {
+    let law = scenario.planner.wear_law;
+    let steps = step_settings(scenario);
+    let friction = &scenario.planner.friction;
+    let wheels = p
+        .start_sets
+        .iter()
+        .enumerate()
+        .map(|(set, (t, profiles))| {
+            friction
+                .iter()
+                .map(|&(mu, _)| {
+                    let cells = p.wheel_cells[*t]
+                        .iter()
+                        .map(|c| WeightedCell {
+                            case: CurveCase {
+                                radius_m: c.radius_m,
+                                cant_m: c.cant_m,
+                                speed_mps: c.speed_mps,
+                                leading: c.leading,
+                                friction: mu,
+                            },
+                            rails: c.rails.clone(),
+                            share: c.share,
+                        })
+                        .collect();
+                    let core = QuasiStaticCore::new(&p.models[*t], law);
+                    WheelTrajectory::new(
+                        core,
+                        cells,
+                        p.set_grids[set].clone(),
+                        profiles.clone(),
+                        steps,
+                    )
+                    .map(Mutex::new)
+                    .map_err(|m| PlannerError::Setup(format!("wheel trajectory: {m}")))
+                })
+                .collect::<Result<Vec<_>, _>>()
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let rails = p
+        .rail_specs
+        .iter()
+        .map(|spec| {
+            friction
+                .iter()
+                .map(|&(mu, _)| rail_trajectory(p, spec, law, mu, steps).map(Mutex::new))
+                .collect::<Result<Vec<_>, _>>()
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(Trajectories {
+        wheels,
+        vehicle_set: p.vehicle_set.clone(),
+        rails,
+        rail_of: p.rail_of.clone(),
+        rail_track: p.rail_track.clone(),
+        initial_sd_m: p.initial_sd_m.clone(),
+        wheel_width_m: p.wheel_width_m.clone(),
+        wheel_class: p.wheel_class.clone(),
+    })
+}
+
+fn rail_trajectory<'a>(
+    p: &'a Prepared,
+    spec: &RailSpec,
+    law: crate::wear::WearLaw,
+    mu: f64,
+    steps: StepSettings,
+) -> Result<RailTrajectory<'a>, PlannerError> {
+    let traffic = match spec.cell.radius_m {
+        None => Vec::new(),
+        Some(radius_m) => spec
+            .mix
+            .iter()
+            .map(|&(t, set, share)| {
+                let two = spec.cell.leading_two_share;
+                let cases = [(LeadingEnd::One, 1.0 - two), (LeadingEnd::Two, two)]
+                    .into_iter()
+                    .filter(|(_, s)| *s > 0.0)
+                    .map(|(leading, s)| {
+                        (
+                            CurveCase {
+                                radius_m,
+                                cant_m: spec.cell.cant_m,
+                                speed_mps: spec.cell.speed_mps,
+                                leading,
+                                friction: mu,
+                            },
+                            s,
+                        )
+                    })
+                    .collect();
+                RailTraffic {
+                    core: QuasiStaticCore::new(&p.models[t], law),
+                    wheels: p.start_sets[set].1.clone(),
+                    cases,
+                    axle_share: share,
+                }
+            })
+            .collect(),
+    };
+    RailTrajectory::new(
+        traffic,
+        spec.grids.clone(),
+        spec.rails.profiles.clone(),
+        spec.rails.gauge_m,
+        steps,
+    )
+    .map_err(|message| PlannerError::Setup(format!("rail trajectory: {message}")))
+}
+
+/// Runs the plan's samples of `options.shard`.
+pub fn plan(scenario: &Scenario, options: &PlanOptions) -> Result<PlanResult, PlannerError> {
+    let started = Instant::now();
+    let prepared = prepare(scenario, options)?;
+    let mut scenario = scenario.clone();
+    scenario.run.seed = options.seed;
+    let trajectories = build_trajectories(&scenario, &prepared)?;
+    let ctx = SampleContext {
+        scenario: &scenario,
+        trajectories: &trajectories,
+        snapshot_days: &prepared.layout.snapshot_days,
+        rails_total: prepared.layout.rails.len(),
+    };
+    let indices: Vec<u32> = options
+        .shard
+        .samples(u64::from(options.samples))
+        .map(|i| i as u32)
+        .collect();
+    let bar = progress_bar(options.progress, indices.len() as u64);
+    let deadline = options.max_minutes.map(|m| m * 60.0);
+    let stopped = AtomicBool::new(false);
+    let run_one = |&i: &u32| -> Option<SampleRecord> {
+        if deadline.is_some_and(|d| started.elapsed().as_secs_f64() > d) {
+            stopped.store(true, Ordering::Relaxed);
+            return None;
+        }
+        let r = run_sample(&ctx, i);
+        bar.inc(1);
+        Some(r)
+    };
+    let outcomes: Vec<Option<SampleRecord>> = match options.threads {
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .map_err(|e| PlannerError::Threads(n, e.to_string()))?
+            .install(|| indices.par_iter().map(run_one).collect()),
+        None => indices.par_iter().map(run_one).collect(),
+    };
+    bar.finish_and_clear();
+    let mut records = Vec::new();
+    let mut not_run = Vec::new();
+    for (i, o) in indices.iter().zip(outcomes) {
+        match o {
+            Some(r) => records.push(r),
+            None => not_run.push(*i),
+        }
+    }
+    let cache = cache_stats(&trajectories, &scenario.planner.friction, &records);
+    Ok(PlanResult {
+        layout: prepared.layout.clone(),
+        shard: format!("{}/{}", options.shard.index, options.shard.count),
+        records,
+        not_run,
+        cache,
+        wall_seconds: started.elapsed().as_secs_f64(),
+    })
+}
+
+/// Wear-load evaluations computed, against those that evaluating every sample on its own
+/// would have needed: each sample would have computed the trajectories of its friction
+/// state (to the same lengths, an estimate from above the shared lengths).
+fn cache_stats(t: &Trajectories, friction: &[(f64, f64)], records: &[SampleRecord]) -> CacheStats {
+    let mut per_state = vec![0u64; friction.len()];
+    let mut worst_residual: f64 = 0.0;
+    let (mut reused_solves, mut unworn_cells) = (0, 0);
+    for set in &t.wheels {
+        for (f, traj) in set.iter().enumerate() {
+            if let Ok(g) = traj.lock() {
+                per_state[f] += g.evaluations;
+                worst_residual = worst_residual.max(g.worst_residual());
+                reused_solves += g.reused;
+                unworn_cells += g.dropped;
+            }
+        }
+    }
+    for set in &t.rails {
+        for (f, traj) in set.iter().enumerate() {
+            if let Ok(g) = traj.lock() {
+                per_state[f] += g.evaluations;
+                worst_residual = worst_residual.max(g.worst_residual());
+                reused_solves += g.reused;
+                unworn_cells += g.dropped;
+            }
+        }
+    }
+    let computed: u64 = per_state.iter().sum();
+    let requests: u64 = records
+        .iter()
+        .map(|r| {
+            friction
+                .iter()
+                .position(|(mu, _)| *mu == r.inputs.friction)
+                .map_or(0, |f| per_state[f])
+        })
+        .sum();
+    CacheStats {
+        requests: requests.max(computed),
+        computed,
+        worst_residual,
+        reused_solves,
+        unworn_cells,
+    }
+}
+
+fn progress_bar(show: bool, len: u64) -> indicatif::ProgressBar {
+    if !show {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(len);
+    if let Ok(style) = indicatif::ProgressStyle::with_template(
+        "{spinner} samples {pos}/{len} [{elapsed_precise} elapsed, ETA {eta}] {wide_bar}",
+    ) {
+        bar.set_style(style);
+    }
+    bar
+}

@@ -1,0 +1,179 @@
+//! The planner's deterministic core for one load cell: steady curving of a vehicle with its
+//! current wheel profiles on its current rails (Newton on the equilibrium,
+//! [`crate::vehicle::curving`]) → the loaded patches → strip wear of each patch by the law
+//! (FASTSIM under the Hertzian bound, as `railwear simulate`) → wear loads: each wheel's
+//! depth per metre run and each rail's depth per axle passage (seed 000 eq. 4–6 for a run
+//! whose every sample is the same steady state).
+//!
+//! Wheel order is the fleet's (axle 1 side a, axle 1 side b, axle 2 …). The vehicle model's
+//! wheelset 0 is the front one when end 1 leads; with end 2 leading the same model runs
+//! with the axles in reverse order and side b on the left of travel (a fore–aft symmetric
+//! vehicle, as bidirectional trams are; stated in the planner's summary).
+
+use crate::contact::Side;
+use crate::operation::LeadingEnd;
+use crate::profile::Profile;
+use crate::simulate::{wear_fastsim_options, LocalPatchModel, PatchWear};
+use crate::vehicle::curving::{steady_curving_within, CurvingCase};
+use crate::vehicle::setup::{vehicle_contacts, Rails, TableCache};
+use crate::vehicle::{DynamicsSettings, VehicleModel};
+use crate::wear::accumulate::{PlacedPatch, RunAccumulator};
+use crate::wear::{EvolutionError, LoadBasis, WearGrid, WearLaw, WearLoad};
+
+/// Largest accepted equilibrium residual of a steady-curving solve (largest generalised-force
+/// imbalance over the vehicle weight). Newton reaches 1e-8 on smooth contact; with
+/// independently rotating wheels and a flange contact switching between iterates it stalls
+/// at 1e-4 … 5e-3 (the best iterate is then taken, without the time-domain settling run
+/// that costs ≈ 1.5 s per solve). 5e-3 of a 40 t tram's weight is ≈ 2 kN on one degree of
+/// freedom, of the order of 5–10 % of the flange force in a tight curve: the planner's
+/// quasi-static loads carry that error, well inside the wear-coefficient spread (log-sd
+/// 0.2). The worst residual accepted is reported in the summary.
+pub const ACCEPTED_RESIDUAL: f64 = 5e-3;
+
+/// Wear loads of one cell.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CellLoads {
+    /// Per fleet wheel: depth per metre run on its profile's nodes.
+    pub wheels: Vec<WearLoad>,
+    /// Left and right of travel: mean depth per axle passage on the rail's nodes.
+    pub rails: [WearLoad; 2],
+    /// The equilibrium positions (a warm start for the next state of the same cell).
+    pub positions: nalgebra::DVector<f64>,
+}
+
+/// One steady-curving situation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CurveCase {
+    /// Signed radius relative to travel (> 0 left), m.
+    pub radius_m: f64,
+    pub cant_m: f64,
+    pub speed_mps: f64,
+    pub leading: LeadingEnd,
+    pub friction: f64,
+}
+
+/// The steady-curving wear evaluator of one vehicle type (tables cached across calls).
+#[derive(Debug)]
+pub struct QuasiStaticCore<'a> {
+    pub model: &'a VehicleModel,
+    pub law: WearLaw,
+    pub cache: TableCache,
+    /// Largest equilibrium residual accepted so far.
+    pub worst_residual: f64,
+    patch: PatchWear,
+}
+
+/// Fleet wheel index of model wheelset `p`, side `side` (left/right of travel).
+pub fn fleet_wheel(axles: usize, p: usize, side: Side, leading: LeadingEnd) -> usize {
+    let (axle, side_a) = match leading {
+        LeadingEnd::One => (p, side == Side::Left),
+        LeadingEnd::Two => (axles - 1 - p, side == Side::Right),
+    };
+    2 * axle + usize::from(!side_a)
+}
+
+impl<'a> QuasiStaticCore<'a> {
+    pub fn new(model: &'a VehicleModel, law: WearLaw) -> Self {
+        Self {
+            model,
+            law,
+            cache: TableCache::new(),
+            worst_residual: 0.0,
+            patch: PatchWear::new(),
+        }
+    }
+
+    /// Loads of the vehicle with `wheels` (fleet order) on `rails` (left/right of travel).
+    ///
+    /// `allow_settling`: when Newton stalls above [`ACCEPTED_RESIDUAL`], retry from a
+    /// time-domain run into the curve (≈ 1 s for a tram); callers that can reuse the loads of
+    /// the previous state of the same cell pass `false` first.
+    pub fn loads(
+        &mut self,
+        wheels: &[Profile],
+        rails: &Rails,
+        case: &CurveCase,
+        allow_settling: bool,
+        start: Option<&nalgebra::DVector<f64>>,
+    ) -> Result<CellLoads, EvolutionError> {
+        let axles = self.model.wheelsets.len();
+        if wheels.len() != 2 * axles {
+            return Err(EvolutionError::Provider(format!(
+                "the vehicle model has {axles} wheelsets but the fleet gives {} wheels",
+                wheels.len()
+            )));
+        }
+        let mut model = self.model.clone();
+        for (p, ws) in model.wheelsets.iter_mut().enumerate() {
+            for side in Side::BOTH {
+                ws.profiles[side.index()] =
+                    wheels[fleet_wheel(axles, p, side, case.leading)].clone();
+            }
+        }
+        let settings = DynamicsSettings::new(case.speed_mps, case.friction);
+        let provider_err = |e: &dyn std::fmt::Display| EvolutionError::Provider(e.to_string());
+        let contacts = vehicle_contacts(&model, rails, settings.material, &mut self.cache)
+            .map_err(|e| provider_err(&e))?;
+        let curve = CurvingCase {
+            radius_m: case.radius_m,
+            cant_m: case.cant_m,
+            speed_mps: case.speed_mps,
+        };
+        let solution =
+            steady_curving_within(
+                &model,
+                &contacts,
+                &curve,
+                &settings,
+                ACCEPTED_RESIDUAL,
+                allow_settling,
+                start,
+            )
+                .map_err(|e| provider_err(&e))?;
+        self.worst_residual = self.worst_residual.max(solution.residual);
+        let wheel_grids: Vec<WearGrid> = wheels.iter().map(WearGrid::new).collect();
+        let rail_grids = [
+            WearGrid::new(&rails.profiles[0]),
+            WearGrid::new(&rails.profiles[1]),
+        ];
+        let mut out = CellLoads {
+            wheels: wheels
+                .iter()
+                .map(|w| WearLoad::zero(LoadBasis::PerMetreRun, w.len()))
+                .collect(),
+            rails: [
+                WearLoad::zero(LoadBasis::PerAxlePassage, rails.profiles[0].len()),
+                WearLoad::zero(LoadBasis::PerAxlePassage, rails.profiles[1].len()),
+            ],
+            positions: solution.positions.clone(),
+        };
+        let local = LocalPatchModel::Fastsim(wear_fastsim_options());
+        for p in 0..axles {
+            for side in Side::BOTH {
+                let w = fleet_wheel(axles, p, side, case.leading);
+                let mut acc = RunAccumulator::new(&wheel_grids[w], &rail_grids[side.index()]);
+                // A steady state: one metre of running stands for every metre.
+                acc.add_distance(1.0);
+                let patches = solution
+                    .contacts
+                    .iter()
+                    .filter(|r| r.wheelset == p && r.side == Some(side));
+                for r in patches {
+                    self.patch.compute(&self.law, &local, settings.material, r)?;
+                    acc.add_patch(&PlacedPatch {
+                        strips: &self.patch.strips,
+                        s_wheel: r.s_wheel_m,
+                        s_rail: r.s_rail_m,
+                        sign: side.sign(),
+                        rolling_radius: r.rolling_radius_m,
+                        distance_step: 1.0,
+                    });
+                }
+                let (wheel, rail) = acc.finish().ok_or(EvolutionError::NoWear)?;
+                out.wheels[w] = wheel;
+                out.rails[side.index()].add_scaled(&rail, 1.0 / axles as f64);
+            }
+        }
+        Ok(out)
+    }
+}

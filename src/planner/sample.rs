@@ -1,0 +1,444 @@
+//! One Monte Carlo sample: draw the stochastic inputs, sample the operation, run every wheel
+//! and rail through its reference trajectory, apply the reprofiling policy, and record the
+//! snapshots, measures, limits and workshop events ([`crate::planner::record`]).
+//!
+//! * **Time**: days from the start; a snapshot at t days is the state after ⌊t⌋ days of
+//!   running. Each run's distance counts on the day it starts.
+//! * **Reprofiling**: every evening each vehicle's wheels are checked against the policy
+//!   (EN 15313 limits by diameter, operator limits and interval); when one wheel is due,
+//!   all wheelsets of the vehicle are turned (a workshop visit): the cut restores the worst
+//!   flange (policy turning loss), the wheels return to their initial profile at the new
+//!   diameter — or are replaced when the cut would pass the scrap diameter. The diameter
+//!   does not change the wear rate (a few per cent of radius over a wheel's life).
+//! * **Time to limit**: per wheel, the first day it breaches a limit itself; a wheel turned
+//!   earlier because another wheel of its vehicle was due is censored at that turning.
+//! * **Rails**: axle passages and tonnage per track from the sample's runs (every vehicle's
+//!   axles on both rails of the track it uses) plus other traffic at its expected daily
+//!   rate; the rail state at P passages is the reference trajectory's at κ·P.
+
+use std::sync::Mutex;
+
+use rand::Rng;
+use rand_distr::{Distribution, LogNormal};
+
+use crate::fleet::{Fleet, TurningOutcome};
+use crate::profile::measures::WheelMeasures;
+use crate::operation::SampleSettings;
+use crate::planner::record::{
+    RailMeasureRow, RailObservation, SampleFailure, SampleOutcome, SampleOutput, SampleRecord,
+    SampledInputs, TimeToLimitRow, TurningRow, WheelMeasureRow, WheelObservation,
+};
+use crate::planner::seeds::{sample_rng, Purpose};
+use crate::planner::trajectory::{RailTrajectory, WheelState, WheelTrajectory};
+use crate::scenario::Scenario;
+
+/// Seconds per day.
+const DAY_S: f64 = 86_400.0;
+
+/// Where each vehicle and rail finds its trajectory, shared by all samples.
+pub struct Trajectories<'a> {
+    /// [vehicle start set][friction state].
+    pub wheels: Vec<Vec<Mutex<WheelTrajectory<'a>>>>,
+    /// Per vehicle: its start set.
+    pub vehicle_set: Vec<usize>,
+    /// [rail trajectory][friction state].
+    pub rails: Vec<Vec<Mutex<RailTrajectory<'a>>>>,
+    /// Per layout rail: (rail trajectory, index 0/1 of the rail left/right of travel).
+    pub rail_of: Vec<(usize, usize)>,
+    /// Per layout rail: (section, track index into `[single, forward, reverse]`).
+    pub rail_track: Vec<(usize, usize)>,
+    /// Per vehicle: initial measures of each wheel (for the turning cut).
+    pub initial_sd_m: Vec<Vec<f64>>,
+    /// Per vehicle: lateral extent of each wheel profile, m (volume of a cut).
+    pub wheel_width_m: Vec<Vec<f64>>,
+    /// Per vehicle: layout wheel class of each wheel.
+    pub wheel_class: Vec<Vec<usize>>,
+}
+
+/// Fixed inputs of every sample.
+pub struct SampleContext<'a> {
+    pub scenario: &'a Scenario,
+    pub trajectories: &'a Trajectories<'a>,
+    pub snapshot_days: &'a [f64],
+    pub rails_total: usize,
+}
+
+struct Failure(&'static str, String);
+
+/// Draws the friction state: index into the collective.
+pub fn draw_friction(seed: u64, sample: u32, states: &[(f64, f64)]) -> usize {
+    let u: f64 = sample_rng(seed, u64::from(sample), Purpose::Friction).random();
+    let mut acc = 0.0;
+    for (i, (_, p)) in states.iter().enumerate() {
+        acc += p;
+        if u < acc {
+            return i;
+        }
+    }
+    states.len() - 1
+}
+
+/// Draws the wear-coefficient factor (log-normal, median 1).
+pub fn draw_wear_factor(seed: u64, sample: u32, log_sd: f64) -> f64 {
+    if log_sd == 0.0 {
+        return 1.0;
+    }
+    let mut rng = sample_rng(seed, u64::from(sample), Purpose::WearCoefficient);
+    LogNormal::new(0.0, log_sd).map_or(1.0, |d| d.sample(&mut rng))
+}
+
+/// Runs one sample.
+pub fn run_sample(ctx: &SampleContext, sample: u32) -> SampleRecord {
+    let s = ctx.scenario;
+    let friction_state = draw_friction(s.run.seed, sample, &s.planner.friction);
+    let wear_factor = draw_wear_factor(s.run.seed, sample, s.planner.wear_log_sd);
+    let mu = s.planner.friction[friction_state].0;
+    let mut inputs = SampledInputs {
+        friction_state: format!("μ {mu:.2}"),
+        friction: mu,
+        wear_factor,
+        mean_daily_distance_m: 0.0,
+    };
+    let outcome = match evaluate(ctx, sample, friction_state, wear_factor, &mut inputs) {
+        Ok(out) => SampleOutcome::Done(out),
+        Err(Failure(stage, reason)) => SampleOutcome::Failed(SampleFailure {
+            stage: stage.into(),
+            reason,
+        }),
+    };
+    SampleRecord {
+        sample,
+        inputs,
+        outcome,
+    }
+}
+
+/// Daily distance of every vehicle, and daily axle passages and tonnes per track.
+struct DailyTraffic {
+    vehicle_m: Vec<Vec<f64>>,
+    /// [section * 3 + track][day]: (axle passages, tonnes).
+    track: Vec<Vec<(f64, f64)>>,
+}
+
+fn daily_traffic(
+    s: &Scenario,
+    histories: &[crate::operation::VehicleHistory],
+    days: usize,
+) -> DailyTraffic {
+    let fleet: &Fleet = &s.fleet;
+    let sections = s.network.sections();
+    let mut vehicle_m = vec![vec![0.0; days]; fleet.vehicles.len()];
+    let mut track = vec![vec![(0.0, 0.0); days]; sections.len() * 3];
+    for h in histories {
+        let vt = &fleet.vehicle_types[fleet.vehicles[h.vehicle].vehicle_type];
+        for r in &h.runs {
+            let day = ((r.start_s / DAY_S).floor() as usize).min(days.saturating_sub(1));
+            let section = &sections[r.section as usize];
+            vehicle_m[h.vehicle][day] += section.length_m();
+            let t = r.section as usize * 3 + section.track_use(r.direction).index();
+            let cell = &mut track[t][day];
+            cell.0 += f64::from(vt.axles);
+            cell.1 += (vt.tare_kg + f64::from(r.payload_kg)) / 1000.0;
+        }
+    }
+    // Other traffic at its expected daily rate on every track of its route.
+    for (o, route) in fleet.other_traffic.iter().zip(&s.other_traffic_routes) {
+        let vt = &fleet.vehicle_types[o.vehicle_type];
+        for t in route {
+            let section = &sections[t.section];
+            let mut uses = vec![section.track_use(t.direction)];
+            if o.both_directions {
+                uses.push(section.track_use(t.direction.opposite()));
+            }
+            for u in uses {
+                for cell in &mut track[t.section * 3 + u.index()] {
+                    cell.0 += o.runs_per_day * f64::from(vt.axles);
+                    cell.1 += o.runs_per_day * vt.mean_mass_kg() / 1000.0;
+                }
+            }
+        }
+    }
+    DailyTraffic { vehicle_m, track }
+}
+
+fn evaluate(
+    ctx: &SampleContext,
+    sample: u32,
+    friction: usize,
+    kappa: f64,
+    inputs: &mut SampledInputs,
+) -> Result<SampleOutput, Failure> {
+    let s = ctx.scenario;
+    let settings = SampleSettings {
+        seed: s.run.seed,
+        sample,
+        horizon_days: s.run.horizon_days,
+    };
+    let operation = s
+        .sample_operation(settings)
+        .map_err(|e| Failure("operation", e.to_string()))?;
+    let days = s.run.horizon_days as usize;
+    let traffic = daily_traffic(s, &operation.histories, days);
+    let total: f64 = traffic.vehicle_m.iter().flatten().sum();
+    inputs.mean_daily_distance_m = total / (traffic.vehicle_m.len().max(1) * days.max(1)) as f64;
+    let mut out = SampleOutput::default();
+    for v in 0..s.fleet.vehicles.len() {
+        run_vehicle(ctx, v, friction, kappa, &traffic.vehicle_m[v], &mut out)
+            .map_err(|r| Failure("wheel wear", r))?;
+    }
+    run_rails(ctx, friction, kappa, &traffic.track, &mut out)
+        .map_err(|r| Failure("rail wear", r))?;
+    Ok(out)
+}
+
+/// A vehicle's wheels over the horizon.
+struct VehicleRun {
+    since_m: f64,
+    odometer_m: f64,
+    diameter_m: f64,
+    limit_recorded: Vec<bool>,
+}
+
+fn run_vehicle(
+    ctx: &SampleContext,
+    v: usize,
+    friction: usize,
+    kappa: f64,
+    daily_m: &[f64],
+    out: &mut SampleOutput,
+) -> Result<(), String> {
+    let s = ctx.scenario;
+    let t = ctx.trajectories;
+    let vehicle = &s.fleet.vehicles[v];
+    let wheels = vehicle.wheels.len();
+    let traj = &t.wheels[t.vehicle_set[v]][friction];
+    let mut state = VehicleRun {
+        since_m: 0.0,
+        odometer_m: 0.0,
+        diameter_m: vehicle.wheels.first().map_or(0.0, |w| w.diameter_m),
+        limit_recorded: vec![false; wheels],
+    };
+    let mut snapshot = 0;
+    for (day, d) in daily_m.iter().enumerate() {
+        while snapshot < ctx.snapshot_days.len() && ctx.snapshot_days[snapshot].floor() as usize == day
+        {
+            record_wheels(ctx, v, snapshot, &state, kappa, traj, out)?;
+            snapshot += 1;
+        }
+        state.since_m += d;
+        state.odometer_m += d;
+        let measures: Vec<WheelState> = {
+            let mut tr = traj.lock().map_err(|_| "a worker panicked".to_string())?;
+            (0..wheels)
+                .map(|w| tr.measures_at(w, kappa * state.since_m))
+                .collect::<Result<_, _>>()?
+        };
+        check_and_turn(ctx, v, day, &measures, &mut state, out);
+    }
+    while snapshot < ctx.snapshot_days.len() {
+        record_wheels(ctx, v, snapshot, &state, kappa, traj, out)?;
+        snapshot += 1;
+    }
+    for (w, done) in state.limit_recorded.iter().enumerate() {
+        if !done {
+            out.time_to_limit.push(TimeToLimitRow {
+                vehicle: v,
+                class: ctx_class(ctx, v, w),
+                days: None,
+                distance_m: state.odometer_m,
+                limit: None,
+            });
+        }
+    }
+    Ok(())
+}
+
+fn ctx_class(ctx: &SampleContext, v: usize, w: usize) -> usize {
+    ctx.trajectories.wheel_class[v][w]
+}
+
+fn measures_of(m: &WheelState) -> WheelMeasures {
+    WheelMeasures {
+        flange_height: m.sh_m,
+        flange_thickness: m.sd_m,
+        qr: m.qr_m,
+    }
+}
+
+/// The evening check: turns the vehicle when a wheel is due.
+fn check_and_turn(
+    ctx: &SampleContext,
+    v: usize,
+    day: usize,
+    measures: &[WheelState],
+    state: &mut VehicleRun,
+    out: &mut SampleOutput,
+) {
+    let policy = &ctx.scenario.fleet.reprofiling;
+    let mut reasons: Vec<&'static str> = Vec::new();
+    for (w, m) in measures.iter().enumerate() {
+        let breaches = policy.breaches(&measures_of(m), state.diameter_m);
+        if breaches.is_empty() {
+            continue;
+        }
+        for b in &breaches {
+            if !reasons.contains(&b.measure) {
+                reasons.push(b.measure);
+            }
+        }
+        if !state.limit_recorded[w] {
+            state.limit_recorded[w] = true;
+            out.time_to_limit.push(TimeToLimitRow {
+                vehicle: v,
+                class: ctx_class(ctx, v, w),
+                days: Some(day as f64 + 1.0),
+                distance_m: state.odometer_m,
+                limit: Some(
+                    breaches
+                        .iter()
+                        .map(|b| b.measure)
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                ),
+            });
+        }
+    }
+    let interval_due = policy.interval_m.is_some_and(|i| state.since_m >= i);
+    if reasons.is_empty() && !interval_due {
+        return;
+    }
+    // Wheels turned before reaching a limit themselves are censored at this visit.
+    for (w, done) in state.limit_recorded.iter_mut().enumerate() {
+        if !*done {
+            *done = true;
+            out.time_to_limit.push(TimeToLimitRow {
+                vehicle: v,
+                class: ctx_class(ctx, v, w),
+                days: None,
+                distance_m: state.odometer_m,
+                limit: None,
+            });
+        }
+    }
+    let t = ctx.trajectories;
+    let sd_new = t.initial_sd_m[v].iter().cloned().fold(f64::INFINITY, f64::min);
+    let sd_worn = measures.iter().map(|m| m.sd_m).fold(f64::INFINITY, f64::min);
+    let scrap = ctx.scenario.fleet.vehicle_types[ctx.scenario.fleet.vehicles[v].vehicle_type]
+        .scrap_diameter_m;
+    let before = state.diameter_m;
+    let (after, loss, scrapped) = match policy.turn(before, sd_new, sd_worn, scrap) {
+        TurningOutcome::Reprofiled { diameter_m, loss_m } => (diameter_m, loss_m, false),
+        TurningOutcome::Scrapped { .. } => {
+            let new = ctx.scenario.fleet.vehicles[v]
+                .wheels
+                .first()
+                .map_or(before, |w| w.diameter_m);
+            (new, 0.0, true)
+        }
+    };
+    // Material turned off: a ring of the cut's radial depth over each profile's width.
+    let volume: f64 = if scrapped {
+        0.0
+    } else {
+        t.wheel_width_m[v]
+            .iter()
+            .map(|w| std::f64::consts::PI * before * 0.5 * loss * w)
+            .sum()
+    };
+    out.turnings.push(TurningRow {
+        vehicle: v,
+        day: day as f64 + 1.0,
+        distance_m: state.odometer_m,
+        wheelsets: (measures.len() / 2) as u32,
+        diameter_loss_m: loss,
+        diameter_after_m: after,
+        volume_removed_m3: volume,
+        reason: if reasons.is_empty() {
+            "interval".into()
+        } else {
+            reasons.join(", ")
+        },
+        scrapped,
+    });
+    state.diameter_m = after;
+    state.since_m = 0.0;
+    // A new wear cycle: each wheel may reach a limit again.
+    state.limit_recorded.iter_mut().for_each(|d| *d = false);
+}
+
+fn record_wheels(
+    ctx: &SampleContext,
+    v: usize,
+    snapshot: usize,
+    state: &VehicleRun,
+    kappa: f64,
+    traj: &Mutex<WheelTrajectory>,
+    out: &mut SampleOutput,
+) -> Result<(), String> {
+    let mut tr = traj.lock().map_err(|_| "a worker panicked".to_string())?;
+    let wheels = ctx.scenario.fleet.vehicles[v].wheels.len();
+    for w in 0..wheels {
+        let (depth, m) = tr.at(w, kappa * state.since_m)?;
+        let class = ctx_class(ctx, v, w);
+        out.wheel_profiles.push(WheelObservation {
+            vehicle: v,
+            class,
+            snapshot,
+            depth_m: depth,
+        });
+        out.wheel_measures.push(WheelMeasureRow {
+            vehicle: v,
+            class,
+            snapshot,
+            distance_m: state.odometer_m,
+            distance_since_turning_m: state.since_m,
+            sh_m: m.sh_m,
+            sd_m: m.sd_m,
+            qr_m: m.qr_m,
+            diameter_m: state.diameter_m - 2.0 * m.radius_loss_m,
+            radius_loss_m: m.radius_loss_m,
+        });
+    }
+    Ok(())
+}
+
+fn run_rails(
+    ctx: &SampleContext,
+    friction: usize,
+    kappa: f64,
+    track: &[Vec<(f64, f64)>],
+    out: &mut SampleOutput,
+) -> Result<(), String> {
+    let t = ctx.trajectories;
+    for rail in 0..ctx.rails_total {
+        let (traj, k) = t.rail_of[rail];
+        let (section, use_index) = t.rail_track[rail];
+        let daily = &track[section * 3 + use_index];
+        let mut tr = t.rails[traj][friction]
+            .lock()
+            .map_err(|_| "a worker panicked".to_string())?;
+        for (snapshot, &day) in ctx.snapshot_days.iter().enumerate() {
+            let upto = (day.floor() as usize).min(daily.len());
+            let (passages, tonnes) = daily[..upto]
+                .iter()
+                .fold((0.0, 0.0), |a, c| (a.0 + c.0, a.1 + c.1));
+            let (depth, m) = tr.at(k, kappa * passages)?;
+            out.rail_profiles.push(RailObservation {
+                rail,
+                snapshot,
+                depth_m: depth,
+            });
+            out.rail_measures.push(RailMeasureRow {
+                rail,
+                snapshot,
+                tonnes,
+                axle_passages: passages,
+                vertical_wear_m: m.vertical_m,
+                side_wear_m: m.side_m,
+                wear_45_m: m.w45_m,
+                worn_area_m2: m.area_m2,
+            });
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,245 @@
+//! The `[planner]` table of a scenario file: snapshot times, the wear law and step strategy,
+//! the profile grid, and the stochastic inputs sampled per Monte Carlo sample. Every key is
+//! optional; the defaults are stated here and echoed in each report's `summary.md`.
+//!
+//! ```toml
+//! [planner]
+//! snapshot_days = [0, 91, 182, 273, 365]  # default: quarterly, ending at the horizon
+//! grid_points = 120                        # points of the manifold grids per profile
+//! wear_law = { law = "tgamma" }            # any law of `wear::law` (default T-gamma)
+//! step = { strategy = "adaptive", wheel_depth_mm = 0.1, rail_depth_mm = 0.2,
+//!          max_wheel_km = 2000.0, max_rail_axle_passages = 200000.0 }
+//! wheel_nodes = 300                        # profile points after each update
+//! rail_nodes = 300
+//!
+//! [planner.friction]                       # friction collective, one state per sample
+//! values = [0.25, 0.30, 0.40]
+//! weights = [0.25, 0.50, 0.25]
+//!
+//! [planner.wear_coefficient]               # multiplier on the law's coefficients
+//! log_sd = 0.2                             # log-normal, median 1 (0 = fixed)
+//! ```
+//!
+//! * **Friction** (seed 001 §4.3 runs its curves with a collective of friction values and
+//!   weights): each sample draws one state of the collective for the whole horizon — the
+//!   year-to-year spread of adhesion conditions (a wet or a dry year), not the daily one,
+//!   which the weights of a single state would average out.
+//! * **Wear coefficient**: the laws' coefficients are uncertain by a factor (seed 003 §5
+//!   reports wear-map coefficients scattered over a factor ≈ 2 between tests); a log-normal
+//!   multiplier with median 1 and the given standard deviation of its logarithm. Since every
+//!   load is linear in it, a sample with factor κ follows the reference trajectory at
+//!   κ times its distance ([`crate::planner::trajectory`]); no extra wear evaluation.
+
+use std::path::Path;
+
+use serde::Deserialize;
+
+use crate::wear::{StepStrategy, WearLaw};
+
+/// `[planner]` as written.
+#[derive(Debug, Clone, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct PlannerSpec {
+    #[serde(default)]
+    pub snapshot_days: Option<Vec<f64>>,
+    #[serde(default)]
+    pub grid_points: Option<usize>,
+    #[serde(default)]
+    pub wear_law: Option<WearLaw>,
+    #[serde(default)]
+    pub step: Option<StepStrategy>,
+    #[serde(default)]
+    pub wheel_nodes: Option<usize>,
+    #[serde(default)]
+    pub rail_nodes: Option<usize>,
+    #[serde(default)]
+    pub friction: Option<FrictionSpec>,
+    #[serde(default)]
+    pub wear_coefficient: Option<WearCoefficientSpec>,
+}
+
+/// `[planner.friction]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrictionSpec {
+    pub values: Vec<f64>,
+    pub weights: Vec<f64>,
+}
+
+/// `[planner.wear_coefficient]`.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WearCoefficientSpec {
+    pub log_sd: f64,
+}
+
+/// A `[planner]` value out of range.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{file}: planner.{key} = {value}: {reason}")]
+pub struct PlannerSettingsError {
+    pub file: String,
+    pub key: &'static str,
+    pub value: String,
+    pub reason: String,
+}
+
+/// Checked planner settings, SI.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlannerSettings {
+    pub snapshot_days: Vec<f64>,
+    pub grid_points: usize,
+    pub wear_law: WearLaw,
+    pub step: StepStrategy,
+    pub wheel_nodes: usize,
+    pub rail_nodes: usize,
+    /// Friction states (coefficient, probability), probabilities summing to 1.
+    pub friction: Vec<(f64, f64)>,
+    pub wear_log_sd: f64,
+}
+
+/// Dry wheel–rail friction of seed 001 (μ 0.3 on dry rail in its GENSYS runs) with a
+/// lower (0.25, damp) and a higher (0.4, very dry) state; weights assumed (1/4, 1/2, 1/4).
+const DEFAULT_FRICTION: [(f64, f64); 3] = [(0.25, 0.25), (0.30, 0.5), (0.40, 0.25)];
+/// Default spread of the wear coefficient: log-sd 0.2 (a factor 1.5 at ±2σ), assumed
+/// (seed 003 §5 gives a scatter, not a distribution).
+const DEFAULT_WEAR_LOG_SD: f64 = 0.2;
+/// Seed 002's wheel depth threshold per step (0.1 mm); rails 0.2 mm (seed 000 updates its
+/// rail after ≈ 0.1–0.2 mm; the coarser value halves the rail work of a network).
+const DEFAULT_WHEEL_DEPTH_MM: f64 = 0.1;
+const DEFAULT_RAIL_DEPTH_MM: f64 = 0.2;
+/// Step caps: 2000 km of wheel running, 200 000 axle passages of rail.
+const DEFAULT_MAX_WHEEL_KM: f64 = 2000.0;
+const DEFAULT_MAX_RAIL_PASSAGES: f64 = 200_000.0;
+/// Grid and profile resolution: 120 grid points (≈ 1.2 mm apart on a 140 mm wheel) and
+/// 300 profile nodes (≈ 0.5 mm) keep a wear step near 10 ms.
+const DEFAULT_GRID_POINTS: usize = 120;
+const DEFAULT_NODES: usize = 300;
+
+impl PlannerSettings {
+    /// Checks a spec against the horizon; `file` names the scenario in errors.
+    pub fn from_spec(
+        spec: &PlannerSpec,
+        horizon_days: f64,
+        file: &Path,
+    ) -> Result<Self, PlannerSettingsError> {
+        let err = |key: &'static str, value: String, reason: &str| PlannerSettingsError {
+            file: file.display().to_string(),
+            key,
+            value,
+            reason: reason.to_string(),
+        };
+        let snapshot_days = match &spec.snapshot_days {
+            Some(days) => check_snapshots(days, horizon_days)
+                .map_err(|r| err("snapshot_days", format!("{days:?}"), &r))?,
+            None => (0..=4).map(|q| horizon_days * q as f64 / 4.0).collect(),
+        };
+        let grid_points = spec.grid_points.unwrap_or(DEFAULT_GRID_POINTS);
+        if !(10..=2000).contains(&grid_points) {
+            return Err(err(
+                "grid_points",
+                grid_points.to_string(),
+                "must be between 10 and 2000",
+            ));
+        }
+        let wear_law = spec
+            .wear_law
+            .unwrap_or_else(|| WearLaw::default_named("tgamma").expect("built-in law"));
+        wear_law
+            .validate()
+            .map_err(|e| err("wear_law", format!("{wear_law:?}"), &e.to_string()))?;
+        let step = spec.step.unwrap_or(StepStrategy::Adaptive {
+            wheel_depth_mm: DEFAULT_WHEEL_DEPTH_MM,
+            rail_depth_mm: DEFAULT_RAIL_DEPTH_MM,
+            max_wheel_km: DEFAULT_MAX_WHEEL_KM,
+            max_rail_axle_passages: DEFAULT_MAX_RAIL_PASSAGES,
+        });
+        step.validate()
+            .map_err(|e| err("step", format!("{step:?}"), &e.to_string()))?;
+        let nodes = |key, v: Option<usize>| {
+            let n = v.unwrap_or(DEFAULT_NODES);
+            if (50..=5000).contains(&n) {
+                Ok(n)
+            } else {
+                Err(err(key, n.to_string(), "must be between 50 and 5000"))
+            }
+        };
+        let wheel_nodes = nodes("wheel_nodes", spec.wheel_nodes)?;
+        let rail_nodes = nodes("rail_nodes", spec.rail_nodes)?;
+        let friction = match &spec.friction {
+            Some(f) => check_friction(f).map_err(|(key, value, reason)| err(key, value, &reason))?,
+            None => DEFAULT_FRICTION.to_vec(),
+        };
+        let wear_log_sd = spec
+            .wear_coefficient
+            .map_or(DEFAULT_WEAR_LOG_SD, |w| w.log_sd);
+        if !(wear_log_sd.is_finite() && (0.0..=2.0).contains(&wear_log_sd)) {
+            return Err(err(
+                "wear_coefficient.log_sd",
+                wear_log_sd.to_string(),
+                "must be between 0 and 2",
+            ));
+        }
+        Ok(Self {
+            snapshot_days,
+            grid_points,
+            wear_law,
+            step,
+            wheel_nodes,
+            rail_nodes,
+            friction,
+            wear_log_sd,
+        })
+    }
+}
+
+fn check_snapshots(days: &[f64], horizon: f64) -> Result<Vec<f64>, String> {
+    if days.is_empty() {
+        return Err("give at least one snapshot time".into());
+    }
+    if days.iter().any(|d| !d.is_finite() || *d < 0.0 || *d > horizon) {
+        return Err(format!("every time must lie in 0 … {horizon} days (the horizon)"));
+    }
+    if days.windows(2).any(|w| w[1] <= w[0]) {
+        return Err("times must increase".into());
+    }
+    Ok(days.to_vec())
+}
+
+type FieldError = (&'static str, String, String);
+
+fn check_friction(f: &FrictionSpec) -> Result<Vec<(f64, f64)>, FieldError> {
+    if f.values.is_empty() || f.values.len() != f.weights.len() {
+        return Err((
+            "friction.weights",
+            format!("{:?}", f.weights),
+            format!("needs one weight per value ({} values)", f.values.len()),
+        ));
+    }
+    if let Some(v) = f.values.iter().find(|v| !(v.is_finite() && **v > 0.0 && **v <= 1.0)) {
+        return Err((
+            "friction.values",
+            v.to_string(),
+            "friction coefficients must lie in (0, 1]".into(),
+        ));
+    }
+    if f.weights.iter().any(|w| !(w.is_finite() && *w >= 0.0)) {
+        return Err((
+            "friction.weights",
+            format!("{:?}", f.weights),
+            "weights must be ≥ 0".into(),
+        ));
+    }
+    let total: f64 = f.weights.iter().sum();
+    if total <= 0.0 {
+        return Err((
+            "friction.weights",
+            format!("{:?}", f.weights),
+            "at least one weight must be positive".into(),
+        ));
+    }
+    Ok(f.values
+        .iter()
+        .zip(&f.weights)
+        .map(|(v, w)| (*v, w / total))
+        .collect())
+}

@@ -1,0 +1,632 @@
+//! Reference wear trajectories: the profile states of a vehicle type's wheels over distance
+//! run, and of a rail pair over axle passages, for one friction state and the nominal wear
+//! coefficient. They are the planner's cache: a trajectory is keyed by every input of its
+//! wear loads (vehicle type, initial profiles, load cells, friction state, law, step
+//! settings), computed once, extended on demand, and shared by every sample that needs it.
+//!
+//! * **Linear scaling in the wear coefficient**: each load is proportional to the law's
+//!   coefficient, so a sample whose coefficient is κ times the nominal one runs through the
+//!   same states with its distance (passages) multiplied by κ: its state after x metres is
+//!   the reference state at κ·x. Exact for the wear ODE dP/dx = κ·L(P) and for steps sized
+//!   by depth; the step caps (km, passages) act on reference distance.
+//! * **Between steps** depths and measures are interpolated linearly in distance — the
+//!   same linear scaling inside a step that the update itself makes (seed 000 eq. 7).
+//! * **Wheels of one vehicle evolve together**: one state per wheel position, loads of each
+//!   position from the steady curving of the whole vehicle with all its current wheels,
+//!   averaged over the load cells with their distance shares. All wheels of a vehicle are
+//!   turned together (see [`crate::planner::sample`]), so they share their distance since
+//!   turning and one trajectory serves all the vehicles of a type.
+//! * **Rails**: both rails of the representative curve evolve together under the fleet's
+//!   initial wheels (seed 003 §7, the rails see the class mix of the traffic), one rail
+//!   trajectory per distinct curve.
+
+use crate::planner::quasi_static::{CellLoads, CurveCase, QuasiStaticCore};
+use crate::planner::record::ProfileGrid;
+use crate::profile::measures::{radius_loss, rail_wear, wheel_measures};
+use crate::profile::Profile;
+use crate::vehicle::setup::Rails;
+use crate::wear::update::{update_profile, Smoothing, UpdateScratch};
+use crate::wear::{LoadBasis, StepStrategy, WearLoad};
+
+/// Maintenance measures of a wheel state, m.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct WheelState {
+    pub sh_m: f64,
+    pub sd_m: f64,
+    pub qr_m: f64,
+    pub radius_loss_m: f64,
+}
+
+/// One step of a wheel trajectory.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WheelStep {
+    /// Reference distance run, m.
+    pub distance_m: f64,
+    pub profiles: Vec<Profile>,
+    /// Per wheel: depths on its class grid, m.
+    pub depths: Vec<Vec<f64>>,
+    pub measures: Vec<WheelState>,
+}
+
+/// A cell's situation and its share of the running.
+#[derive(Debug, Clone)]
+pub struct WeightedCell {
+    pub case: CurveCase,
+    pub rails: Rails,
+    pub share: f64,
+}
+
+/// Step and update settings shared by the trajectories.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepSettings {
+    pub step: StepStrategy,
+    pub smoothing: Smoothing,
+    pub wheel_nodes: usize,
+    pub rail_nodes: usize,
+}
+
+/// Radius from which a cell whose steady curving finds no equilibrium is taken as unworn, m
+/// (the 400 m edge of the curve bands: a tram wheelset's flange is far from the rail there).
+pub const UNWORN_IF_UNSOLVED_RADIUS_M: f64 = 400.0;
+
+/// Largest number of steps of one trajectory (a guard against a step strategy far too fine).
+pub const MAX_STEPS: usize = 5000;
+
+/// The wheels of one vehicle type under one friction state.
+#[derive(Debug)]
+pub struct WheelTrajectory<'a> {
+    core: QuasiStaticCore<'a>,
+    cells: Vec<WeightedCell>,
+    grids: Vec<ProfileGrid>,
+    initial: Vec<Profile>,
+    settings: StepSettings,
+    pub steps: Vec<WheelStep>,
+    /// Set when the trajectory cannot go on (and from where).
+    pub failure: Option<String>,
+    /// The state no longer changes (no wear in any cell).
+    pub stationary: bool,
+    pub evaluations: u64,
+    /// Solves that stalled and took the previous state's loads of their cell.
+    pub reused: u64,
+    /// Wide-curve cells without an equilibrium, taken as unworn.
+    pub dropped: u64,
+    last_good: Vec<Option<CellLoads>>,
+    scratch: UpdateScratch,
+}
+
+/// Loads of one cell: a Newton solve warm-started from the cell's previous equilibrium; if
+/// it stalls, the cell's loads of the previous state (profiles one step apart). On the first
+/// state: a solve from the centred vehicle, then with the settling run.
+fn cell_loads(
+    core: &mut QuasiStaticCore,
+    wheels: &[Profile],
+    rails: &Rails,
+    case: &CurveCase,
+    last_good: &mut Option<CellLoads>,
+    reused: &mut u64,
+    dropped: &mut u64,
+) -> Result<CellLoads, String> {
+    let describe = |e: crate::wear::EvolutionError| format!("{e} (curve R {:.0} m)", case.radius_m);
+    let start = last_good.as_ref().map(|l| l.positions.clone());
+    match core.loads(wheels, rails, case, false, start.as_ref()) {
+        Ok(l) => {
+            *last_good = Some(l.clone());
+            Ok(l)
+        }
+        Err(e) => match last_good {
+            Some(previous) => {
+                // The update keeps the node count, so the previous loads fit the current
+                // nodes; the state moved by at most one step's depth.
+                let fits = previous.wheels.iter().zip(wheels).all(|(l, w)| l.depth.len() == w.len())
+                    && previous
+                        .rails
+                        .iter()
+                        .zip(&rails.profiles)
+                        .all(|(l, r)| l.depth.len() == r.len());
+                if fits {
+                    *reused += 1;
+                    Ok(previous.clone())
+                } else {
+                    Err(describe(e))
+                }
+            }
+            None => match core.loads(wheels, rails, case, true, None) {
+                Ok(l) => {
+                    *last_good = Some(l.clone());
+                    Ok(l)
+                }
+                // Wide curves: independent wheels have almost no lateral guidance there and
+                // Newton may find no equilibrium; their quasi-static wear is negligible
+                // (creepages ∝ 1/R), so the cell is taken as unworn and counted.
+                Err(_) if case.radius_m.abs() >= UNWORN_IF_UNSOLVED_RADIUS_M => {
+                    *dropped += 1;
+                    let l = CellLoads {
+                        wheels: wheels
+                            .iter()
+                            .map(|w| WearLoad::zero(LoadBasis::PerMetreRun, w.len()))
+                            .collect(),
+                        rails: [
+                            WearLoad::zero(LoadBasis::PerAxlePassage, rails.profiles[0].len()),
+                            WearLoad::zero(LoadBasis::PerAxlePassage, rails.profiles[1].len()),
+                        ],
+                        positions: nalgebra::DVector::zeros(0),
+                    };
+                    *last_good = Some(l.clone());
+                    Ok(l)
+                }
+                Err(e) => Err(describe(e)),
+            },
+        },
+    }
+}
+
+fn wheel_state(profile: &Profile, initial: &Profile) -> Result<WheelState, String> {
+    let m = wheel_measures(profile).map_err(|e| e.to_string())?;
+    Ok(WheelState {
+        sh_m: m.flange_height,
+        sd_m: m.flange_thickness,
+        qr_m: m.qr,
+        radius_loss_m: radius_loss(profile, initial).map_err(|e| e.to_string())?,
+    })
+}
+
+impl<'a> WheelTrajectory<'a> {
+    pub fn new(
+        core: QuasiStaticCore<'a>,
+        cells: Vec<WeightedCell>,
+        grids: Vec<ProfileGrid>,
+        initial: Vec<Profile>,
+        settings: StepSettings,
+    ) -> Result<Self, String> {
+        // Every state on the update's node count, so the loads of one state fit the next.
+        let initial = initial
+            .iter()
+            .map(|p| p.resampled(settings.wheel_nodes))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| format!("initial wheel profile: {e}"))?;
+        let measures = initial
+            .iter()
+            .map(|p| wheel_state(p, p))
+            .collect::<Result<Vec<_>, _>>()?;
+        let depths = grids.iter().map(|g| vec![0.0; g.len()]).collect();
+        let last_good = vec![None; cells.len()];
+        let first = WheelStep {
+            distance_m: 0.0,
+            profiles: initial.clone(),
+            depths,
+            measures,
+        };
+        Ok(Self {
+            core,
+            cells,
+            grids,
+            initial,
+            settings,
+            steps: vec![first],
+            failure: None,
+            stationary: false,
+            evaluations: 0,
+            reused: 0,
+            dropped: 0,
+            last_good,
+            scratch: UpdateScratch::default(),
+        })
+    }
+
+    /// Share-weighted wheel loads of the current state.
+    fn loads(&mut self) -> Result<Vec<WearLoad>, String> {
+        let wheels = &self.steps.last().expect("never empty").profiles;
+        let mut total: Option<Vec<WearLoad>> = None;
+        for (c, cell) in self.cells.iter().enumerate() {
+            self.evaluations += 1;
+            let loads = cell_loads(
+                &mut self.core,
+                wheels,
+                &cell.rails,
+                &cell.case,
+                &mut self.last_good[c],
+                &mut self.reused,
+                &mut self.dropped,
+            )?
+            .wheels;
+            match &mut total {
+                None => {
+                    let mut t = loads;
+                    t.iter_mut().for_each(|l| scale(l, cell.share));
+                    total = Some(t);
+                }
+                Some(t) => t
+                    .iter_mut()
+                    .zip(&loads)
+                    .for_each(|(a, b)| a.add_scaled(b, cell.share)),
+            }
+        }
+        total.ok_or_else(|| "no load cells".to_string())
+    }
+
+    /// Extends the trajectory until it covers reference distance `target_m` (or fails).
+    pub fn extend_to(&mut self, target_m: f64) {
+        while self.failure.is_none()
+            && !self.stationary
+            && self.steps.last().expect("never empty").distance_m < target_m
+        {
+            if self.steps.len() > MAX_STEPS {
+                self.failure = Some(format!("more than {MAX_STEPS} wheel steps"));
+                break;
+            }
+            if let Err(e) = self.advance() {
+                self.failure = Some(e);
+            }
+        }
+    }
+
+    fn advance(&mut self) -> Result<(), String> {
+        if self.cells.is_empty() {
+            self.stationary = true;
+            return Ok(());
+        }
+        let loads = self.loads()?;
+        if loads.iter().all(|l| l.max_depth() <= 0.0) {
+            // No wear anywhere: the state stays as it is for any distance.
+            self.stationary = true;
+            return Ok(());
+        }
+        let step_m = loads
+            .iter()
+            .map(|l| self.settings.step.wheel_step_m(l, f64::INFINITY))
+            .fold(f64::INFINITY, f64::min);
+        if !step_m.is_finite() || step_m <= 0.0 {
+            self.stationary = true;
+            return Ok(());
+        }
+        let last = self.steps.last().expect("never empty");
+        let mut next = WheelStep {
+            distance_m: last.distance_m + step_m,
+            profiles: Vec::with_capacity(loads.len()),
+            depths: Vec::with_capacity(loads.len()),
+            measures: Vec::with_capacity(loads.len()),
+        };
+        for (w, load) in loads.iter().enumerate() {
+            let depth = load.scaled_depth(step_m);
+            let profile = update_profile(
+                &last.profiles[w],
+                &depth,
+                &self.settings.smoothing,
+                self.settings.wheel_nodes,
+                &mut self.scratch,
+            )
+            .map_err(|e| format!("wheel {} update at {:.0} km: {e}", w + 1, last.distance_m / 1e3))?;
+            next.depths.push(self.grids[w].depths_of(&profile));
+            next.measures.push(wheel_state(&profile, &self.initial[w])?);
+            next.profiles.push(profile);
+        }
+        self.steps.push(next);
+        // Tables of the previous state are never asked for again.
+        self.core.cache = crate::vehicle::setup::TableCache::new();
+        Ok(())
+    }
+
+    /// Depths and measures of wheel `w` at reference distance `x_m` (interpolated), or the
+    /// failure that keeps the trajectory from reaching it.
+    pub fn at(&mut self, w: usize, x_m: f64) -> Result<(Vec<f64>, WheelState), String> {
+        self.extend_to(x_m);
+        let (i, f) = self.locate(x_m)?;
+        let a = &self.steps[i];
+        let Some(b) = self.steps.get(i + 1) else {
+            return Ok((a.depths[w].clone(), a.measures[w]));
+        };
+        let depth = lerp_vec(&a.depths[w], &b.depths[w], f);
+        let (ma, mb) = (a.measures[w], b.measures[w]);
+        let m = WheelState {
+            sh_m: lerp(ma.sh_m, mb.sh_m, f),
+            sd_m: lerp(ma.sd_m, mb.sd_m, f),
+            qr_m: lerp(ma.qr_m, mb.qr_m, f),
+            radius_loss_m: lerp(ma.radius_loss_m, mb.radius_loss_m, f),
+        };
+        Ok((depth, m))
+    }
+
+    /// Largest equilibrium residual accepted by its steady-curving solves.
+    pub fn worst_residual(&self) -> f64 {
+        self.core.worst_residual
+    }
+
+    /// Measures only (no depth vector): the daily limit check.
+    pub fn measures_at(&mut self, w: usize, x_m: f64) -> Result<WheelState, String> {
+        self.extend_to(x_m);
+        let (i, f) = self.locate(x_m)?;
+        let a = self.steps[i].measures[w];
+        Ok(match self.steps.get(i + 1) {
+            None => a,
+            Some(b) => {
+                let b = b.measures[w];
+                WheelState {
+                    sh_m: lerp(a.sh_m, b.sh_m, f),
+                    sd_m: lerp(a.sd_m, b.sd_m, f),
+                    qr_m: lerp(a.qr_m, b.qr_m, f),
+                    radius_loss_m: lerp(a.radius_loss_m, b.radius_loss_m, f),
+                }
+            }
+        })
+    }
+
+    fn locate(&self, x_m: f64) -> Result<(usize, f64), String> {
+        locate(self.steps.iter().map(|s| s.distance_m), x_m, &self.failure, self.stationary)
+    }
+}
+
+/// Index of the step at or before `x` and the fraction towards the next one.
+fn locate(
+    distances: impl Iterator<Item = f64> + Clone,
+    x: f64,
+    failure: &Option<String>,
+    stationary: bool,
+) -> Result<(usize, f64), String> {
+    let d: Vec<f64> = distances.collect();
+    let last = *d.last().expect("never empty");
+    if x > last {
+        if stationary {
+            return Ok((d.len() - 1, 0.0));
+        }
+        return Err(failure
+            .clone()
+            .unwrap_or_else(|| "trajectory not extended".to_string()));
+    }
+    let i = d.partition_point(|&v| v <= x).saturating_sub(1);
+    if i + 1 >= d.len() {
+        return Ok((i, 0.0));
+    }
+    Ok((i, (x - d[i]) / (d[i + 1] - d[i])))
+}
+
+fn lerp(a: f64, b: f64, f: f64) -> f64 {
+    a + (b - a) * f
+}
+
+fn lerp_vec(a: &[f64], b: &[f64], f: f64) -> Vec<f64> {
+    a.iter().zip(b).map(|(x, y)| lerp(*x, *y, f)).collect()
+}
+
+fn scale(load: &mut WearLoad, k: f64) {
+    load.depth.iter_mut().for_each(|d| *d *= k);
+    load.lost *= k;
+}
+
+/// Wear of a rail state, m and m².
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RailState {
+    pub vertical_m: f64,
+    pub side_m: f64,
+    pub w45_m: f64,
+    pub area_m2: f64,
+}
+
+/// One step of a rail trajectory (both rails, left/right of travel).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RailStep {
+    /// Reference axle passages.
+    pub passages: f64,
+    pub profiles: [Profile; 2],
+    pub depths: [Vec<f64>; 2],
+    pub measures: [RailState; 2],
+}
+
+/// One traffic component of a rail: a vehicle type's core and wheels, its axle share.
+#[derive(Debug)]
+pub struct RailTraffic<'a> {
+    pub core: QuasiStaticCore<'a>,
+    pub wheels: Vec<Profile>,
+    /// Cases (e.g. end 1 and end 2 leading) with their shares of this type's passages.
+    pub cases: Vec<(CurveCase, f64)>,
+    pub axle_share: f64,
+}
+
+/// The rails of one representative curve under one friction state.
+#[derive(Debug)]
+pub struct RailTrajectory<'a> {
+    traffic: Vec<RailTraffic<'a>>,
+    grids: [ProfileGrid; 2],
+    initial: [Profile; 2],
+    gauge_m: f64,
+    settings: StepSettings,
+    pub steps: Vec<RailStep>,
+    pub failure: Option<String>,
+    pub stationary: bool,
+    pub evaluations: u64,
+    pub reused: u64,
+    /// Wide-curve cells without an equilibrium, taken as unworn.
+    pub dropped: u64,
+    last_good: Vec<Option<CellLoads>>,
+    scratch: UpdateScratch,
+}
+
+fn rail_state(profile: &Profile, initial: &Profile) -> Result<RailState, String> {
+    let w = rail_wear(profile, initial).map_err(|e| e.to_string())?;
+    Ok(RailState {
+        vertical_m: w.vertical_wear,
+        side_m: w.side_wear,
+        w45_m: w.wear_45,
+        area_m2: w.worn_area,
+    })
+}
+
+impl<'a> RailTrajectory<'a> {
+    pub fn new(
+        traffic: Vec<RailTraffic<'a>>,
+        grids: [ProfileGrid; 2],
+        initial: [Profile; 2],
+        gauge_m: f64,
+        settings: StepSettings,
+    ) -> Result<Self, String> {
+        let initial = [
+            initial[0]
+                .resampled(settings.rail_nodes)
+                .map_err(|e| format!("initial rail profile: {e}"))?,
+            initial[1]
+                .resampled(settings.rail_nodes)
+                .map_err(|e| format!("initial rail profile: {e}"))?,
+        ];
+        let first = RailStep {
+            passages: 0.0,
+            profiles: initial.clone(),
+            depths: [vec![0.0; grids[0].len()], vec![0.0; grids[1].len()]],
+            measures: [RailState::default(); 2],
+        };
+        Ok(Self {
+            traffic,
+            grids,
+            initial,
+            gauge_m,
+            settings,
+            steps: vec![first],
+            failure: None,
+            stationary: false,
+            evaluations: 0,
+            reused: 0,
+            dropped: 0,
+            last_good: Vec::new(),
+            scratch: UpdateScratch::default(),
+        })
+    }
+
+    fn loads(&mut self) -> Result<Option<[WearLoad; 2]>, String> {
+        let last = self.steps.last().expect("never empty");
+        let rails = Rails {
+            profiles: last.profiles.clone(),
+            gauge_m: self.gauge_m,
+            inclination: Rails::standard().inclination,
+        };
+        let mut total: Option<[WearLoad; 2]> = None;
+        let mut slot = 0;
+        for t in &mut self.traffic {
+            for (case, share) in &t.cases {
+                self.evaluations += 1;
+                if self.last_good.len() <= slot {
+                    self.last_good.push(None);
+                }
+                let loads = cell_loads(
+                    &mut t.core,
+                    &t.wheels,
+                    &rails,
+                    case,
+                    &mut self.last_good[slot],
+                    &mut self.reused,
+                    &mut self.dropped,
+                )?;
+                slot += 1;
+                let k = share * t.axle_share;
+                match &mut total {
+                    None => {
+                        let mut r = loads.rails;
+                        r.iter_mut().for_each(|l| scale(l, k));
+                        total = Some(r);
+                    }
+                    Some(r) => {
+                        r[0].add_scaled(&loads.rails[0], k);
+                        r[1].add_scaled(&loads.rails[1], k);
+                    }
+                }
+            }
+        }
+        Ok(total)
+    }
+
+    pub fn extend_to(&mut self, target: f64) {
+        while self.failure.is_none()
+            && !self.stationary
+            && self.steps.last().expect("never empty").passages < target
+        {
+            if self.steps.len() > MAX_STEPS {
+                self.failure = Some(format!("more than {MAX_STEPS} rail steps"));
+                break;
+            }
+            if let Err(e) = self.advance() {
+                self.failure = Some(e);
+            }
+        }
+    }
+
+    fn advance(&mut self) -> Result<(), String> {
+        let Some(loads) = self.loads()?.filter(|l| l.iter().any(|r| r.max_depth() > 0.0)) else {
+            // No traffic or no wear: the rails stay as they are.
+            self.stationary = true;
+            return Ok(());
+        };
+        let step = loads
+            .iter()
+            .map(|l| self.settings.step.rail_step_passages(l, f64::INFINITY))
+            .fold(f64::INFINITY, f64::min);
+        if !step.is_finite() || step <= 0.0 {
+            self.stationary = true;
+            return Ok(());
+        }
+        let last = self.steps.last().expect("never empty");
+        let mut profiles = Vec::with_capacity(2);
+        for (k, load) in loads.iter().enumerate() {
+            let depth = load.scaled_depth(step);
+            profiles.push(
+                update_profile(
+                    &last.profiles[k],
+                    &depth,
+                    &self.settings.smoothing,
+                    self.settings.rail_nodes,
+                    &mut self.scratch,
+                )
+                .map_err(|e| format!("rail update at {:.0} axle passages: {e}", last.passages))?,
+            );
+        }
+        let profiles: [Profile; 2] = [profiles[0].clone(), profiles[1].clone()];
+        let depths = [
+            self.grids[0].depths_of(&profiles[0]),
+            self.grids[1].depths_of(&profiles[1]),
+        ];
+        let measures = [
+            rail_state(&profiles[0], &self.initial[0])?,
+            rail_state(&profiles[1], &self.initial[1])?,
+        ];
+        let passages = last.passages + step;
+        self.steps.push(RailStep {
+            passages,
+            profiles,
+            depths,
+            measures,
+        });
+        for t in &mut self.traffic {
+            t.core.cache = crate::vehicle::setup::TableCache::new();
+        }
+        Ok(())
+    }
+
+    /// Largest equilibrium residual accepted by its steady-curving solves.
+    pub fn worst_residual(&self) -> f64 {
+        self.traffic
+            .iter()
+            .map(|t| t.core.worst_residual)
+            .fold(0.0, f64::max)
+    }
+
+    /// Depths and measures of rail `k` (0 left, 1 right of travel) at reference passages.
+    pub fn at(&mut self, k: usize, passages: f64) -> Result<(Vec<f64>, RailState), String> {
+        self.extend_to(passages);
+        let (i, f) = locate(
+            self.steps.iter().map(|s| s.passages),
+            passages,
+            &self.failure,
+            self.stationary,
+        )?;
+        let a = &self.steps[i];
+        let Some(b) = self.steps.get(i + 1) else {
+            return Ok((a.depths[k].clone(), a.measures[k]));
+        };
+        let (ma, mb) = (a.measures[k], b.measures[k]);
+        Ok((
+            lerp_vec(&a.depths[k], &b.depths[k], f),
+            RailState {
+                vertical_m: lerp(ma.vertical_m, mb.vertical_m, f),
+                side_m: lerp(ma.side_m, mb.side_m, f),
+                w45_m: lerp(ma.w45_m, mb.w45_m, f),
+                area_m2: lerp(ma.area_m2, mb.area_m2, f),
+            },
+        ))
+    }
+}
