@@ -18,6 +18,11 @@ pub enum ColumnData {
     U64(Vec<u64>),
     U32(Vec<u32>),
     Str(Vec<String>),
+    /// Floats with nulls (e.g. a time to limit that was not reached).
+    OptF64(Vec<Option<f64>>),
+    /// Strings with nulls.
+    OptStr(Vec<Option<String>>),
+    Bool(Vec<bool>),
 }
 
 impl ColumnData {
@@ -27,6 +32,9 @@ impl ColumnData {
             ColumnData::U64(v) => v.len(),
             ColumnData::U32(v) => v.len(),
             ColumnData::Str(v) => v.len(),
+            ColumnData::OptF64(v) => v.len(),
+            ColumnData::OptStr(v) => v.len(),
+            ColumnData::Bool(v) => v.len(),
         }
     }
 }
@@ -96,6 +104,9 @@ pub fn to_data_frame(table: &Table) -> Result<DataFrame, TableError> {
             ColumnData::U64(v) => Column::new(name, v),
             ColumnData::U32(v) => Column::new(name, v),
             ColumnData::Str(v) => Column::new(name, v),
+            ColumnData::OptF64(v) => Column::new(name, v),
+            ColumnData::OptStr(v) => Column::new(name, v),
+            ColumnData::Bool(v) => Column::new(name, v),
         });
     }
     DataFrame::new(height, columns).map_err(|e| TableError::Frame {

@@ -1,0 +1,50 @@
+//! The forecast output folder: [`write_forecast`] folds a [`PlanResult`] and writes every
+//! table ([`super::planner_tables`], Parquet + CSV), every plot ([`super::planner_plots`],
+//! SVG) and `summary.md` ([`super::planner_summary`]) into an [`OutputDir`] being prepared;
+//! the caller commits it.
+//!
+//! Determinism: nothing written depends on the clock, the thread count or the order of the
+//! records (the fold sorts by sample), and no wall time is written, so the same result — or
+//! the merge of its shards — gives identical bytes in every file.
+
+use super::output::{OutputDir, OutputError};
+use super::planner_plots::write_forecast_plots;
+use super::planner_summary::summary_markdown;
+use super::planner_tables::forecast_tables;
+use super::plot::PlotError;
+use super::tables::{write_tables, TableError};
+use crate::planner::aggregate::{FoldError, Forecast};
+use crate::planner::record::PlanResult;
+
+/// Name of the summary page.
+pub const SUMMARY_FILE: &str = "summary.md";
+
+/// A forecast could not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    #[error("the planner result cannot be reported: {0}")]
+    Fold(#[from] FoldError),
+    #[error(transparent)]
+    Table(#[from] TableError),
+    #[error(transparent)]
+    Plot(#[from] PlotError),
+    #[error(transparent)]
+    Output(#[from] OutputError),
+}
+
+/// Writes the whole forecast of `result` into `dir`; returns the names of the files written,
+/// in the order the summary lists them (tables, plots, the summary last).
+pub fn write_forecast(dir: &OutputDir, result: &PlanResult) -> Result<Vec<String>, ReportError> {
+    let forecast = Forecast::fold(result)?;
+    let tables = forecast_tables(result, &forecast);
+    write_tables(dir, &tables, &[])?;
+    let mut files: Vec<String> = tables
+        .iter()
+        .flat_map(|t| [format!("{}.parquet", t.name), format!("{}.csv", t.name)])
+        .collect();
+    files.extend(write_forecast_plots(&dir.file(""), &forecast)?);
+    files.push(SUMMARY_FILE.to_string());
+    let text = summary_markdown(result, &forecast, &files);
+    dir.write(SUMMARY_FILE, text.as_bytes())?;
+    Ok(files)
+}

@@ -1,0 +1,429 @@
+//! `summary.md`: the page of a forecast a person reads first — the scenario, the samples
+//! run and why some were not, failures with their reasons, what was sampled and the
+//! settings, the headline forecasts with their uncertainty, the cache use, and the files of
+//! the folder with one line each.
+//!
+//! Headlines (all at the horizon, i.e. the last snapshot):
+//! * per vehicle type, its **worst class** — the wheel position with the lowest mean flange
+//!   thickness Sd — with Sd mean ± sd and p05–p95, the EN 15313 Sd minimum for the smallest
+//!   initial diameter of the class's vehicles, the fraction of its wheels reaching a limit
+//!   within the horizon (± binomial standard error) and the median days to the limit among
+//!   those that reached it (censored wheels are in the fraction, not in the median);
+//! * time to limit per class;
+//! * the **most worn rails** by median side wear (p50 and p95);
+//! * the **workshop load**: mean wheelsets turned per month over the horizon (the mean
+//!   over months of the per-month sample mean) and the busiest month.
+//!
+//! Units: mm, days, km, cm³ as stated in each column. No wall time or date is written, so
+//! the same result always gives the same bytes (the CLI prints the run time).
+
+use std::fmt::Write as _;
+
+use crate::fleet::reprofiling::en15313_limits;
+use crate::planner::aggregate::{Forecast, Spread};
+use crate::planner::record::PlanResult;
+use crate::profile::MM;
+
+/// Most failures and not-run samples listed by index before the rest is only counted.
+const LIST_MAX: usize = 20;
+/// Rails in the most-worn table.
+const RAILS_LISTED: usize = 5;
+
+/// A number with `digits` decimals, or "–" when undefined.
+fn num(v: f64, digits: usize) -> String {
+    if v.is_finite() {
+        format!("{v:.digits$}")
+    } else {
+        "–".into()
+    }
+}
+
+/// `mean ± sd` of a spread in mm.
+fn mean_sd_mm(s: &Spread) -> String {
+    format!("{} ± {}", num(s.mean / MM, 2), num(s.sd / MM, 2))
+}
+
+/// `p05 – p95` of a spread in mm.
+fn band_mm(s: &Spread) -> String {
+    format!("{} – {}", num(s.p05 / MM, 2), num(s.p95 / MM, 2))
+}
+
+/// Markdown table cell text: no pipes or line breaks.
+fn cell(text: &str) -> String {
+    text.replace('|', "\\|").replace(['\n', '\r'], " ")
+}
+
+/// The summary text; `files` are the names of every file of the folder.
+pub fn summary_markdown(result: &PlanResult, f: &Forecast, files: &[String]) -> String {
+    let mut s = String::new();
+    header(&mut s, f);
+    samples_section(&mut s, result, f);
+    inputs_section(&mut s, f);
+    wheels_section(&mut s, f);
+    limits_section(&mut s, f);
+    rails_section(&mut s, f);
+    workshop_section(&mut s, f);
+    cache_section(&mut s, f);
+    files_section(&mut s, files);
+    s
+}
+
+fn header(s: &mut String, f: &Forecast) {
+    let l = &f.layout;
+    let _ = writeln!(s, "# Wear forecast: {}\n", l.scenario);
+    let _ = writeln!(s, "- scenario file: `{}`", l.scenario_file);
+    let _ = writeln!(s, "- master seed: {}", l.seed);
+    let _ = writeln!(s, "- shard: {}", f.shard);
+    let _ = writeln!(
+        s,
+        "- horizon: {} days, profile snapshots at days {}\n",
+        num(l.horizon_days, 1),
+        l.snapshot_days
+            .iter()
+            .map(|d| num(*d, 1))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+}
+
+/// Up to [`LIST_MAX`] sample indices, then a count of the rest.
+fn index_list(samples: &[u32]) -> String {
+    let shown: Vec<String> = samples.iter().take(LIST_MAX).map(u32::to_string).collect();
+    let rest = samples.len().saturating_sub(LIST_MAX);
+    if rest > 0 {
+        format!("{} … and {rest} more", shown.join(", "))
+    } else {
+        shown.join(", ")
+    }
+}
+
+fn samples_section(s: &mut String, result: &PlanResult, f: &Forecast) {
+    let planned = f.layout.samples;
+    let run = f.samples.len();
+    let failed = f.failures.len();
+    let _ = writeln!(s, "## Samples\n");
+    let _ = writeln!(s, "| planned | run | completed | failed | not run |");
+    let _ = writeln!(s, "|---:|---:|---:|---:|---:|");
+    let _ = writeln!(
+        s,
+        "| {planned} | {run} | {} | {failed} | {} |\n",
+        run - failed,
+        f.not_run.len()
+    );
+    if !f.not_run.is_empty() {
+        let why = if result.shard == "merged" {
+            "stopped by `--max-minutes` before they started, or their shard was not merged"
+        } else {
+            "stopped by `--max-minutes` before they started"
+        };
+        let _ = writeln!(s, "Not run ({why}): {}.\n", index_list(&f.not_run));
+    }
+    let others = (planned as usize).saturating_sub(run + f.not_run.len());
+    if others > 0 {
+        let _ = writeln!(
+            s,
+            "{others} samples of the plan belong to other shards (merge the shards for the \
+             whole forecast).\n"
+        );
+    }
+    if failed == 0 {
+        let _ = writeln!(s, "No sample failed (`failures.csv` is empty).\n");
+        return;
+    }
+    let _ = writeln!(
+        s,
+        "Failed samples are excluded from every distribution below:\n"
+    );
+    let _ = writeln!(s, "| sample | stage | reason |");
+    let _ = writeln!(s, "|---:|---|---|");
+    for r in f.failures.iter().take(LIST_MAX) {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} |",
+            r.sample,
+            cell(&r.stage),
+            cell(&r.reason)
+        );
+    }
+    if failed > LIST_MAX {
+        let _ = writeln!(s, "\n… and {} more in `failures.csv`.", failed - LIST_MAX);
+    }
+    let _ = writeln!(s);
+}
+
+fn inputs_section(s: &mut String, f: &Forecast) {
+    let l = &f.layout;
+    let _ = writeln!(s, "## What was sampled\n");
+    if l.sampled_inputs.is_empty() {
+        let _ = writeln!(s, "Nothing (every sample has the same inputs).");
+    }
+    for line in &l.sampled_inputs {
+        let _ = writeln!(s, "- {line}");
+    }
+    let _ = writeln!(s, "\n## Settings\n");
+    let _ = writeln!(s, "| setting | value |");
+    let _ = writeln!(s, "|---|---|");
+    for (k, v) in &l.settings {
+        let _ = writeln!(s, "| {} | {} |", cell(k), cell(v));
+    }
+    let _ = writeln!(s);
+}
+
+/// The class of `vehicle_type` with the lowest mean Sd at the last snapshot.
+fn worst_class(f: &Forecast, vehicle_type: &str) -> Option<usize> {
+    let last = f.layout.snapshot_days.len().checked_sub(1)?;
+    f.layout
+        .wheel_classes
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| c.vehicle_type == vehicle_type)
+        .filter_map(|(i, _)| Some((i, f.wheel_measures.get(i)?.get(last)?.sd.mean)))
+        .filter(|(_, sd)| sd.is_finite())
+        .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
+        .map(|(i, _)| i)
+}
+
+fn vehicle_types(f: &Forecast) -> Vec<String> {
+    let mut types: Vec<String> = Vec::new();
+    for c in &f.layout.wheel_classes {
+        if !types.contains(&c.vehicle_type) {
+            types.push(c.vehicle_type.clone());
+        }
+    }
+    types
+}
+
+/// The EN 15313 Sd minimum of class `c`, mm, for its vehicles' smallest initial diameter.
+fn sd_limit_mm(f: &Forecast, c: usize) -> f64 {
+    f.layout
+        .vehicles
+        .iter()
+        .filter(|v| v.wheel_classes.contains(&c))
+        .map(|v| v.initial_diameter_m)
+        .filter(|d| d.is_finite())
+        .min_by(f64::total_cmp)
+        .map_or(f64::NAN, |d| en15313_limits(d).sd_min / MM)
+}
+
+fn wheels_section(s: &mut String, f: &Forecast) {
+    let day = f.layout.snapshot_days.last().copied().unwrap_or(f64::NAN);
+    let _ = writeln!(s, "## Wheels at the horizon (day {})\n", num(day, 0));
+    let _ = writeln!(
+        s,
+        "Worst wheel position of each vehicle type (lowest mean flange thickness Sd):\n"
+    );
+    let _ = writeln!(
+        s,
+        "| vehicle type | worst class | Sd mean ± sd [mm] | Sd p05 – p95 [mm] | EN 15313 Sd min \
+         [mm] | wheels reaching a limit | median time to limit [days] |"
+    );
+    let _ = writeln!(s, "|---|---|---:|---:|---:|---:|---:|");
+    let last = f.layout.snapshot_days.len().saturating_sub(1);
+    for t in vehicle_types(f) {
+        let Some(c) = worst_class(f, &t) else {
+            let _ = writeln!(s, "| {} | – | – | – | – | – | – |", cell(&t));
+            continue;
+        };
+        let sd = &f.wheel_measures[c][last].sd;
+        let ttl = &f.time_to_limit[c];
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} | {} |",
+            cell(&t),
+            cell(&f.layout.wheel_classes[c].label),
+            mean_sd_mm(sd),
+            band_mm(sd),
+            num(sd_limit_mm(f, c), 1),
+            fraction_text(ttl),
+            num(ttl.days.p50, 0)
+        );
+    }
+    let _ = writeln!(s);
+}
+
+/// `12.5 % ± 2.1 % (5 of 40)`.
+fn fraction_text(t: &crate::planner::aggregate::LimitSpread) -> String {
+    format!(
+        "{} % ± {} % ({} of {})",
+        num(100.0 * t.fraction, 1),
+        num(100.0 * t.fraction_se, 1),
+        t.reached,
+        t.wheels
+    )
+}
+
+fn limits_section(s: &mut String, f: &Forecast) {
+    let _ = writeln!(s, "## Time to the first reprofiling limit\n");
+    let _ = writeln!(
+        s,
+        "Wheels that did not reach a limit by the horizon are censored: they count in the \
+         fraction, not in the quantiles.\n"
+    );
+    let _ = writeln!(
+        s,
+        "| class | wheels reaching a limit | days p05 / p50 / p95 | km p05 / p50 / p95 |"
+    );
+    let _ = writeln!(s, "|---|---:|---:|---:|");
+    for (c, t) in f.time_to_limit.iter().enumerate() {
+        let km = |v: f64| num(v / 1e3, 0);
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} / {} / {} | {} / {} / {} |",
+            cell(&f.layout.wheel_classes[c].label),
+            fraction_text(t),
+            num(t.days.p05, 0),
+            num(t.days.p50, 0),
+            num(t.days.p95, 0),
+            km(t.distance_m.p05),
+            km(t.distance_m.p50),
+            km(t.distance_m.p95)
+        );
+    }
+    let _ = writeln!(s);
+}
+
+fn rails_section(s: &mut String, f: &Forecast) {
+    let _ = writeln!(s, "## Most worn rails at the horizon\n");
+    let Some(last) = f.layout.snapshot_days.len().checked_sub(1) else {
+        return;
+    };
+    let mut rails: Vec<(usize, f64)> = f
+        .rail_measures
+        .iter()
+        .enumerate()
+        .filter_map(|(r, m)| Some((r, m.get(last)?.side.p50)))
+        .filter(|(_, v)| v.is_finite())
+        .collect();
+    rails.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+    if rails.is_empty() {
+        let _ = writeln!(s, "No rail wear was recorded.\n");
+        return;
+    }
+    let _ = writeln!(
+        s,
+        "| rail | min radius [m] | side wear p50 [mm] | side wear p95 [mm] | side wear mean ± sd \
+         [mm] | vertical wear p50 [mm] |"
+    );
+    let _ = writeln!(s, "|---|---:|---:|---:|---:|---:|");
+    for &(r, _) in rails.iter().take(RAILS_LISTED) {
+        let info = &f.layout.rails[r];
+        let m = &f.rail_measures[r][last];
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} |",
+            cell(&info.label),
+            info.min_radius_m.map_or("straight".into(), |v| num(v, 0)),
+            num(m.side.p50 / MM, 3),
+            num(m.side.p95 / MM, 3),
+            format!("{} ± {}", num(m.side.mean / MM, 3), num(m.side.sd / MM, 3)),
+            num(m.vertical.p50 / MM, 3)
+        );
+    }
+    let _ = writeln!(s);
+}
+
+fn workshop_section(s: &mut String, f: &Forecast) {
+    let _ = writeln!(s, "## Workshop load\n");
+    let months = f.workshop.len();
+    let means: Vec<f64> = f.workshop.iter().map(|m| m.wheelsets.mean).collect();
+    let per_month = means.iter().sum::<f64>() / months.max(1) as f64;
+    let volume = f.workshop.iter().map(|m| m.volume_m3.mean).sum::<f64>() / months.max(1) as f64;
+    let _ = writeln!(
+        s,
+        "- mean wheelsets turned per month over the horizon ({months} months of 30.4375 days): \
+         {}",
+        num(per_month, 2)
+    );
+    let _ = writeln!(
+        s,
+        "- mean material turned off per month: {} cm³",
+        num(volume * 1e6, 0)
+    );
+    let busiest = f
+        .workshop
+        .iter()
+        .filter(|m| m.wheelsets.mean.is_finite())
+        .max_by(|a, b| {
+            a.wheelsets
+                .mean
+                .total_cmp(&b.wheelsets.mean)
+                .then(b.month.cmp(&a.month))
+        });
+    if let Some(m) = busiest {
+        let _ = writeln!(
+            s,
+            "- busiest month: month {} (days {} – {}), mean {} wheelsets (p05 – p95 {} – {})",
+            m.month,
+            num(m.start_day, 1),
+            num(m.start_day + crate::planner::aggregate::DAYS_PER_MONTH, 1),
+            num(m.wheelsets.mean, 2),
+            num(m.wheelsets.p05, 0),
+            num(m.wheelsets.p95, 0)
+        );
+    }
+    if f.workshop_events_outside > 0 {
+        let _ = writeln!(
+            s,
+            "- {} turning events fell outside the horizon and are not in the months",
+            f.workshop_events_outside
+        );
+    }
+    let _ = writeln!(s);
+}
+
+fn cache_section(s: &mut String, f: &Forecast) {
+    let c = &f.cache;
+    let _ = writeln!(s, "## Wear-load cache\n");
+    let _ = writeln!(
+        s,
+        "{} requests, {} computed, hit rate {} %.\n",
+        c.requests,
+        c.computed,
+        num(100.0 * c.hit_rate(), 1)
+    );
+}
+
+/// One line about a file of the folder.
+fn describe(name: &str) -> &'static str {
+    let stem = name.split('.').next().unwrap_or(name);
+    if name.ends_with(".svg") || name.ends_with(".png") {
+        return match stem {
+            "rail_side_wear" => "plot: rail side wear at the horizon per rail",
+            "workshop_load" => "plot: wheelsets turned per month",
+            _ if stem.starts_with("wheel_bands_") => {
+                "plot: mean worn profile ± 2σ and depth band per axle at the horizon"
+            }
+            _ if stem.starts_with("sd_fan_") => "plot: Sd fan chart over time per class",
+            _ => "plot",
+        };
+    }
+    match stem {
+        "summary" => "this page",
+        "wheel_manifold" => "wheel depth manifolds per class, snapshot and grid point",
+        "rail_manifold" => "rail depth manifolds per rail, snapshot and grid point",
+        "wheel_measures" => "Sd, Sh, qR, diameter, radius loss per sample, wheel and snapshot",
+        "rail_measures" => "rail wear measures per sample, rail and snapshot",
+        "measure_bands" => "mean, sd, p05/p50/p95 of the wheel measures per class and snapshot",
+        "time_to_limit" => "days and km to the first limit per sample and wheel (censored: null)",
+        "workshop_load" => "wheelsets turned and vehicle visits per month across samples",
+        "turnings" => "every workshop event of every sample",
+        "failures" => "failed samples with stage and reason",
+        "samples" => "the sampled inputs and outcome of every sample",
+        _ => "",
+    }
+}
+
+fn files_section(s: &mut String, files: &[String]) {
+    let _ = writeln!(s, "## Files\n");
+    for name in files {
+        let what = describe(name);
+        let format = if name.ends_with(".parquet") {
+            " (Parquet)"
+        } else if name.ends_with(".csv") {
+            " (CSV)"
+        } else {
+            ""
+        };
+        let _ = writeln!(s, "- `{name}` — {what}{format}");
+    }
+}
