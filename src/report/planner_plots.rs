@@ -62,8 +62,29 @@ pub struct BandPanel {
     pub y_desc: String,
     pub bands: Vec<Band>,
     pub curves: Vec<Curve>,
-    /// Names of the integer x positions 0, 1, … (a categorical axis), if any.
-    pub x_names: Vec<String>,
+    /// Names of the integer y positions 0, 1, … (a categorical axis), if any.
+    pub y_names: Vec<String>,
+    pub legend: LegendAt,
+}
+
+/// Where a panel's legend goes (the corner the data leave free).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LegendAt {
+    UpperLeft,
+    UpperRight,
+    MiddleLeft,
+    LowerRight,
+}
+
+impl LegendAt {
+    fn position(self) -> SeriesLabelPosition {
+        match self {
+            LegendAt::UpperLeft => SeriesLabelPosition::UpperLeft,
+            LegendAt::UpperRight => SeriesLabelPosition::UpperRight,
+            LegendAt::MiddleLeft => SeriesLabelPosition::MiddleLeft,
+            LegendAt::LowerRight => SeriesLabelPosition::LowerRight,
+        }
+    }
 }
 
 impl BandPanel {
@@ -74,7 +95,8 @@ impl BandPanel {
             y_desc: y_desc.into(),
             bands: Vec::new(),
             curves: Vec::new(),
-            x_names: Vec::new(),
+            y_names: Vec::new(),
+            legend: LegendAt::UpperLeft,
         }
     }
 
@@ -161,19 +183,19 @@ fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     panel: &BandPanel,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-    let x = if panel.x_names.is_empty() {
-        widened(padded_range(panel.points().map(|p| p.0), 0.03))
+    let x = widened(padded_range(panel.points().map(|p| p.0), 0.03));
+    let y = if panel.y_names.is_empty() {
+        widened(padded_range(panel.points().map(|p| p.1), 0.08))
     } else {
-        (-0.6, panel.x_names.len() as f64 - 0.4)
+        (-0.6, panel.y_names.len() as f64 - 0.4)
     };
-    let y = widened(padded_range(panel.points().map(|p| p.1), 0.08));
     let mut chart = ChartBuilder::on(area)
         .margin(12)
         .caption(&panel.caption, (FONT_FAMILY, 16))
-        .x_label_area_size(if panel.x_names.is_empty() { 40 } else { 110 })
-        .y_label_area_size(70)
+        .x_label_area_size(40)
+        .y_label_area_size(if panel.y_names.is_empty() { 70 } else { 230 })
         .build_cartesian_2d(x.0..x.1, y.0..y.1)?;
-    let names = &panel.x_names;
+    let names = &panel.y_names;
     let name_of = |v: &f64| {
         let i = v.round();
         if (v - i).abs() < 1e-6 && i >= 0.0 {
@@ -187,12 +209,10 @@ fn draw_panel<DB: DrawingBackend>(
         .y_desc(panel.y_desc.as_str())
         .label_style((FONT_FAMILY, 13));
     if !names.is_empty() {
-        mesh.x_labels(names.len() * 4 + 1)
-            .x_label_formatter(&name_of)
-            .x_label_style(
-                TextStyle::from((FONT_FAMILY, 12).into_font()).transform(FontTransform::Rotate90),
-            )
-            .disable_x_mesh();
+        // Enough ticks that every integer position gets one; the others print nothing.
+        mesh.y_labels(names.len() * 4 + 1)
+            .y_label_formatter(&name_of)
+            .disable_y_mesh();
     }
     mesh.draw()?;
     for band in &panel.bands {
@@ -216,7 +236,7 @@ fn draw_panel<DB: DrawingBackend>(
     if labelled {
         chart
             .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
+            .position(panel.legend.position())
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
             .label_font((FONT_FAMILY, 12))
@@ -245,11 +265,17 @@ fn draw_curve<DB: DrawingBackend>(
         chart.draw_series(LineSeries::new(points, colour.stroke_width(2)))?
     };
     if !curve.label.is_empty() {
-        let dashed = curve.dashed;
-        drawn.label(curve.label.clone()).legend(move |(x, y)| {
-            let end = if dashed { x + 10 } else { x + 20 };
-            PathElement::new(vec![(x, y), (end, y)], colour.stroke_width(2))
-        });
+        let label = curve.label.clone();
+        if curve.dots {
+            drawn
+                .label(label)
+                .legend(move |(x, y)| Circle::new((x + 10, y), 4, colour.filled()));
+        } else {
+            let end = if curve.dashed { 10 } else { 20 };
+            drawn.label(label).legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + end, y)], colour.stroke_width(2))
+            });
+        }
     }
     Ok(())
 }
@@ -342,6 +368,7 @@ fn axle_panels(f: &Forecast, classes: &[usize], axle: u32) -> [BandPanel; 2] {
         "lateral position y on the nominal profile [mm]",
         "wear depth along the normal [mm]",
     );
+    depth.legend = LegendAt::UpperRight;
     for (k, &c) in classes.iter().enumerate() {
         let info = &f.layout.wheel_classes[c];
         let Some(s) = f.wheel_manifolds.get(c).and_then(|m| m.get(last)) else {
@@ -447,6 +474,8 @@ fn sd_panel(f: &Forecast, c: usize) -> BandPanel {
         lower: series(|s| s.p05),
         upper: series(|s| s.p95),
     });
+    // Sd falls from the upper left towards the limit below: the middle left stays free.
+    panel.legend = LegendAt::MiddleLeft;
     panel
         .curves
         .push(curve("median", colour, series(|s| s.p50), false));
@@ -500,7 +529,8 @@ fn plotted_rails(layout: &PlanLayout) -> Vec<usize> {
     curved
 }
 
-/// Side wear at the horizon per rail: mean dots and p05–p95 whiskers.
+/// Side wear at the horizon per rail: mean dots and p05–p95 whiskers, one row per rail
+/// (the tightest curve on top).
 pub fn rail_side_wear_figure(f: &Forecast) -> PanelFigure {
     let rails = plotted_rails(&f.layout);
     let last = f.layout.snapshot_days.len().saturating_sub(1);
@@ -512,28 +542,27 @@ pub fn rail_side_wear_figure(f: &Forecast) -> PanelFigure {
         .unwrap_or(f64::NAN);
     let mut panel = BandPanel::new(
         format!("side wear at day {day:.0}: mean (dot), p05–p95 (whisker)"),
-        "",
         "side wear [mm]",
+        "",
     );
+    panel.legend = LegendAt::LowerRight;
     let colour = series_colour(0);
     let mut means = Vec::new();
-    for (x, &r) in rails.iter().enumerate() {
+    let n = rails.len();
+    for (k, &r) in rails.iter().enumerate().rev() {
         let info = &f.layout.rails[r];
         let radius = info
             .min_radius_m
-            .map_or(String::new(), |r| format!(" R{r:.0}"));
-        panel.x_names.push(format!("{}{radius}", info.label));
+            .map_or(String::new(), |r| format!(" (R {r:.0} m)"));
+        panel.y_names.push(format!("{}{radius}", info.label));
         let Some(m) = f.rail_measures.get(r).and_then(|m| m.get(last)) else {
             continue;
         };
-        let x = x as f64;
-        panel.curves.push(curve(
-            "",
-            colour,
-            vec![(x, m.side.p05 / MM), (x, m.side.p95 / MM)],
-            false,
-        ));
-        means.push((x, m.side.mean / MM));
+        let y = (n - 1 - k) as f64;
+        let label = if k == 0 { "p05–p95" } else { "" };
+        let whisker = vec![(m.side.p05 / MM, y), (m.side.p95 / MM, y)];
+        panel.curves.push(curve(label, colour, whisker, false));
+        means.push((m.side.mean / MM, y));
     }
     panel.curves.push(Curve {
         label: "mean".into(),
@@ -549,15 +578,15 @@ pub fn rail_side_wear_figure(f: &Forecast) -> PanelFigure {
         ),
         panels: vec![panel],
         columns: 1,
-        width: (300 + 40 * rails.len() as u32).clamp(700, 2400),
-        panel_height: 560,
+        width: 1000,
+        panel_height: (140 + 30 * n as u32).clamp(320, 4000),
     }
 }
 
 /// Wheelsets turned per month: mean and p05–p95 band.
 pub fn workshop_figure(f: &Forecast) -> PanelFigure {
     let mut panel = BandPanel::new(
-        "wheelsets turned per month (30.4375-day months)".into(),
+        "wheelsets turned per month (30.4375-day months from day 0)".into(),
         "month",
         "wheelsets turned",
     );

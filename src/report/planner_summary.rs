@@ -77,10 +77,10 @@ fn header(s: &mut String, f: &Forecast) {
     let _ = writeln!(
         s,
         "- horizon: {} days, profile snapshots at days {}\n",
-        num(l.horizon_days, 1),
+        l.horizon_days,
         l.snapshot_days
             .iter()
-            .map(|d| num(*d, 1))
+            .map(f64::to_string)
             .collect::<Vec<_>>()
             .join(", ")
     );
@@ -310,12 +310,13 @@ fn rails_section(s: &mut String, f: &Forecast) {
         let m = &f.rail_measures[r][last];
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} ± {} | {} |",
             cell(&info.label),
             info.min_radius_m.map_or("straight".into(), |v| num(v, 0)),
             num(m.side.p50 / MM, 3),
             num(m.side.p95 / MM, 3),
-            format!("{} ± {}", num(m.side.mean / MM, 3), num(m.side.sd / MM, 3)),
+            num(m.side.mean / MM, 3),
+            num(m.side.sd / MM, 3),
             num(m.vertical.p50 / MM, 3)
         );
     }
@@ -415,15 +416,23 @@ fn describe(name: &str) -> &'static str {
 
 fn files_section(s: &mut String, files: &[String]) {
     let _ = writeln!(s, "## Files\n");
-    for name in files {
-        let what = describe(name);
-        let format = if name.ends_with(".parquet") {
-            " (Parquet)"
-        } else if name.ends_with(".csv") {
-            " (CSV)"
-        } else {
-            ""
-        };
-        let _ = writeln!(s, "- `{name}` — {what}{format}");
+    let mut k = 0;
+    while k < files.len() {
+        let name = &files[k];
+        // A table's Parquet and CSV files share one line.
+        let csv = name
+            .strip_suffix(".parquet")
+            .map(|stem| format!("{stem}.csv"))
+            .filter(|csv| files.get(k + 1) == Some(csv));
+        match csv {
+            Some(csv) => {
+                let _ = writeln!(s, "- `{name}`, `{csv}` — {}", describe(name));
+                k += 2;
+            }
+            None => {
+                let _ = writeln!(s, "- `{name}` — {}", describe(name));
+                k += 1;
+            }
+        }
     }
 }
