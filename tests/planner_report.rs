@@ -740,3 +740,40 @@ fn a_result_contradicting_its_layout_is_refused_by_name() {
         .to_string()
         .contains("sample 2"));
 }
+
+#[test]
+fn inconsistent_grids_and_horizons_are_refused_and_nan_values_do_not_break_the_report() {
+    let mut result = whole();
+    result.layout.rails[2].grid.inward_z.pop();
+    let err = Forecast::fold(&result).unwrap_err().to_string();
+    assert!(
+        err.contains("S1/single/left") && err.contains("inward_z"),
+        "{err}"
+    );
+    let mut result = whole();
+    result.layout.horizon_days = f64::NAN;
+    assert!(Forecast::fold(&result)
+        .unwrap_err()
+        .to_string()
+        .contains("horizon_days"));
+    // NaN values (a measure the engine could not evaluate) reach the tables as NaN and the
+    // plots skip them; nothing panics.
+    let mut result = whole();
+    for r in &mut result.records {
+        if let SampleOutcome::Done(out) = &mut r.outcome {
+            out.wheel_profiles
+                .iter_mut()
+                .for_each(|o| o.depth_m[3] = f64::NAN);
+            out.wheel_measures
+                .iter_mut()
+                .for_each(|m| m.sd_m = f64::NAN);
+            out.rail_measures
+                .iter_mut()
+                .for_each(|m| m.side_wear_m = f64::INFINITY);
+            out.turnings.iter_mut().for_each(|t| t.day = f64::NAN);
+        }
+    }
+    let files = forecast_files(&result, "nan");
+    assert!(text(&files, "wheel_measures.csv").contains("NaN"));
+    assert!(files.contains_key("summary.md"));
+}

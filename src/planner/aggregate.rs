@@ -183,6 +183,13 @@ pub enum FoldError {
         got: usize,
         expected: usize,
     },
+    #[error("layout grid of {owner}: {field} has {got} points, s_m has {expected}")]
+    Grid {
+        owner: String,
+        field: &'static str,
+        got: usize,
+        expected: usize,
+    },
     #[error(
         "layout horizon_days = {horizon_days} needs more than {MAX_MONTHS} report months \
          (or is not a finite, non-negative number)"
@@ -195,6 +202,23 @@ pub fn records_in_order(result: &PlanResult) -> Vec<&SampleRecord> {
     let mut view: Vec<&SampleRecord> = result.records.iter().collect();
     view.sort_by_key(|r| r.sample);
     view
+}
+
+/// Checks that a result agrees with its own layout: no sample twice, grids of consistent
+/// length, every index in range and every depth profile on its grid. Folding and the
+/// tables rely on it (they index the layout with the records' indices).
+pub fn check_result(result: &PlanResult) -> Result<(), FoldError> {
+    let view = records_in_order(result);
+    if let Some(w) = view.windows(2).find(|w| w[0].sample == w[1].sample) {
+        return Err(FoldError::DuplicateSample {
+            sample: w[0].sample,
+        });
+    }
+    check_grids(&result.layout)?;
+    for (sample, out) in done_outputs(&view) {
+        check_output(&result.layout, sample, out)?;
+    }
+    Ok(())
 }
 
 /// The outputs of the samples that did not fail, ascending by sample.
@@ -210,17 +234,10 @@ fn done_outputs<'a>(view: &[&'a SampleRecord]) -> Vec<(u32, &'a SampleOutput)> {
 impl Forecast {
     /// Folds `result` (see the module documentation for order, failures and units).
     pub fn fold(result: &PlanResult) -> Result<Forecast, FoldError> {
+        check_result(result)?;
         let layout = &result.layout;
         let view = records_in_order(result);
-        if let Some(w) = view.windows(2).find(|w| w[0].sample == w[1].sample) {
-            return Err(FoldError::DuplicateSample {
-                sample: w[0].sample,
-            });
-        }
         let done = done_outputs(&view);
-        for (sample, out) in &done {
-            check_output(layout, *sample, out)?;
-        }
         let mut not_run: Vec<u32> = result
             .not_run
             .iter()
@@ -303,6 +320,29 @@ fn grid_length(sample: u32, field: String, got: usize, expected: usize) -> Resul
     }
 }
 
+/// Checks that every grid's five arrays have the same length.
+fn check_grids(layout: &PlanLayout) -> Result<(), FoldError> {
+    let wheels = layout.wheel_classes.iter().map(|c| (&c.label, &c.grid));
+    let rails = layout.rails.iter().map(|r| (&r.label, &r.grid));
+    for (owner, g) in wheels.chain(rails) {
+        let arrays = [
+            ("y_m", g.y_m.len()),
+            ("z_m", g.z_m.len()),
+            ("inward_y", g.inward_y.len()),
+            ("inward_z", g.inward_z.len()),
+        ];
+        if let Some(&(field, got)) = arrays.iter().find(|(_, n)| *n != g.s_m.len()) {
+            return Err(FoldError::Grid {
+                owner: owner.clone(),
+                field,
+                got,
+                expected: g.s_m.len(),
+            });
+        }
+    }
+    Ok(())
+}
+
 /// Checks every index and depth count of a sample's output against the layout.
 fn check_output(layout: &PlanLayout, s: u32, out: &SampleOutput) -> Result<(), FoldError> {
     let (nc, nr, nv) = (
@@ -363,6 +403,18 @@ fn manifold_of(grid: &[f64], samples: &[&[f64]]) -> Vec<PositionSummary> {
     m.summaries()
 }
 
+/// Manifolds of every item (class or rail) and snapshot from the pooled observations; items
+/// run in parallel (each manifold is independent and built in the pooled order, so the
+/// thread count does not change a bit).
+fn manifolds(grids: &[&[f64]], pooled: &[Vec<Vec<&[f64]>>]) -> Vec<Vec<Vec<PositionSummary>>> {
+    use rayon::prelude::*;
+    pooled
+        .par_iter()
+        .zip(grids)
+        .map(|(per_t, grid)| per_t.iter().map(|obs| manifold_of(grid, obs)).collect())
+        .collect()
+}
+
 fn wheel_manifolds(
     layout: &PlanLayout,
     done: &[(u32, &SampleOutput)],
@@ -374,16 +426,12 @@ fn wheel_manifolds(
             pooled[o.class][o.snapshot].push(&o.depth_m);
         }
     }
-    pooled
+    let grids: Vec<&[f64]> = layout
+        .wheel_classes
         .iter()
-        .zip(&layout.wheel_classes)
-        .map(|(per_t, class)| {
-            per_t
-                .iter()
-                .map(|obs| manifold_of(&class.grid.s_m, obs))
-                .collect()
-        })
-        .collect()
+        .map(|c| c.grid.s_m.as_slice())
+        .collect();
+    manifolds(&grids, &pooled)
 }
 
 fn rail_manifolds(
@@ -397,16 +445,8 @@ fn rail_manifolds(
             pooled[o.rail][o.snapshot].push(&o.depth_m);
         }
     }
-    pooled
-        .iter()
-        .zip(&layout.rails)
-        .map(|(per_t, rail)| {
-            per_t
-                .iter()
-                .map(|obs| manifold_of(&rail.grid.s_m, obs))
-                .collect()
-        })
-        .collect()
+    let grids: Vec<&[f64]> = layout.rails.iter().map(|r| r.grid.s_m.as_slice()).collect();
+    manifolds(&grids, &pooled)
 }
 
 fn wheel_measure_spreads(

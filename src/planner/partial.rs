@@ -13,6 +13,10 @@
 //! [`write_partial`] refuses a result holding a non-finite number and names it.
 //!
 //! Units: those of [`crate::planner::record`] (SI), unchanged.
+//!
+//! References: U. Adams, "Ryū: fast float-to-string conversion", PLDI 2018 (shortest
+//! round-trip output); serde_json's `float_roundtrip` feature documentation (correctly
+//! rounded parsing).
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};

@@ -36,7 +36,7 @@ pub enum ReportError {
 /// in the order the summary lists them (tables, plots, the summary last).
 pub fn write_forecast(dir: &OutputDir, result: &PlanResult) -> Result<Vec<String>, ReportError> {
     let forecast = Forecast::fold(result)?;
-    let tables = forecast_tables(result, &forecast);
+    let tables = forecast_tables(result, &forecast)?;
     write_tables(dir, &tables, &[])?;
     let mut files: Vec<String> = tables
         .iter()

@@ -220,17 +220,24 @@ fn wheels_section(s: &mut String, f: &Forecast) {
     let _ = writeln!(s, "|---|---|---:|---:|---:|---:|---:|");
     let last = f.layout.snapshot_days.len().saturating_sub(1);
     for t in vehicle_types(f) {
-        let Some(c) = worst_class(f, &t) else {
+        let found = worst_class(f, &t).and_then(|c| {
+            let sd = &f.wheel_measures.get(c)?.get(last)?.sd;
+            Some((
+                c,
+                sd,
+                f.time_to_limit.get(c)?,
+                f.layout.wheel_classes.get(c)?,
+            ))
+        });
+        let Some((c, sd, ttl, info)) = found else {
             let _ = writeln!(s, "| {} | – | – | – | – | – | – |", cell(&t));
             continue;
         };
-        let sd = &f.wheel_measures[c][last].sd;
-        let ttl = &f.time_to_limit[c];
         let _ = writeln!(
             s,
             "| {} | {} | {} | {} | {} | {} | {} |",
             cell(&t),
-            cell(&f.layout.wheel_classes[c].label),
+            cell(&info.label),
             mean_sd_mm(sd),
             band_mm(sd),
             num(sd_limit_mm(f, c), 1),
@@ -264,12 +271,12 @@ fn limits_section(s: &mut String, f: &Forecast) {
         "| class | wheels reaching a limit | days p05 / p50 / p95 | km p05 / p50 / p95 |"
     );
     let _ = writeln!(s, "|---|---:|---:|---:|");
-    for (c, t) in f.time_to_limit.iter().enumerate() {
+    for (t, info) in f.time_to_limit.iter().zip(&f.layout.wheel_classes) {
         let km = |v: f64| num(v / 1e3, 0);
         let _ = writeln!(
             s,
             "| {} | {} | {} / {} / {} | {} / {} / {} |",
-            cell(&f.layout.wheel_classes[c].label),
+            cell(&info.label),
             fraction_text(t),
             num(t.days.p05, 0),
             num(t.days.p50, 0),
@@ -290,8 +297,9 @@ fn rails_section(s: &mut String, f: &Forecast) {
     let mut rails: Vec<(usize, f64)> = f
         .rail_measures
         .iter()
+        .zip(&f.layout.rails)
         .enumerate()
-        .filter_map(|(r, m)| Some((r, m.get(last)?.side.p50)))
+        .filter_map(|(r, (m, _))| Some((r, m.get(last)?.side.p50)))
         .filter(|(_, v)| v.is_finite())
         .collect();
     rails.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));

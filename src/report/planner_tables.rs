@@ -23,7 +23,7 @@
 //! | `samples` | `sample`, `friction_state`, `friction`, `wear_factor`, `mean_daily_km`, `outcome` (`done` / `failed`) |
 
 use super::tables::{ColumnData, Table};
-use crate::planner::aggregate::{records_in_order, Forecast, Spread};
+use crate::planner::aggregate::{check_result, records_in_order, FoldError, Forecast, Spread};
 use crate::planner::record::{PlanLayout, PlanResult, ProfileGrid, SampleOutcome, SampleOutput};
 use crate::profile::MM;
 use crate::stats::manifold::PositionSummary;
@@ -49,10 +49,12 @@ pub const TABLE_NAMES: [&str; 10] = [
     "samples",
 ];
 
-/// Every table of a forecast ([`TABLE_NAMES`]).
-pub fn forecast_tables(result: &PlanResult, forecast: &Forecast) -> Vec<Table> {
+/// Every table of a forecast ([`TABLE_NAMES`]); `forecast` is the fold of `result`.
+/// Refuses a result that contradicts its layout ([`check_result`]).
+pub fn forecast_tables(result: &PlanResult, forecast: &Forecast) -> Result<Vec<Table>, FoldError> {
+    check_result(result)?;
     let done = done_in_order(result);
-    vec![
+    Ok(vec![
         wheel_manifold(forecast),
         rail_manifold(forecast),
         wheel_measures(&result.layout, &done),
@@ -63,7 +65,7 @@ pub fn forecast_tables(result: &PlanResult, forecast: &Forecast) -> Vec<Table> {
         turnings(&result.layout, &done),
         failures(forecast),
         samples(forecast),
-    ]
+    ])
 }
 
 fn done_in_order(result: &PlanResult) -> Vec<(u32, &SampleOutput)> {
@@ -138,10 +140,9 @@ impl ManifoldColumns {
 fn wheel_manifold(f: &Forecast) -> Table {
     let mut cols = ManifoldColumns::default();
     let mut class = Vec::new();
-    for (c, per_t) in f.wheel_manifolds.iter().enumerate() {
-        let info = &f.layout.wheel_classes[c];
-        for (t, summaries) in per_t.iter().enumerate() {
-            let rows = cols.push(f.layout.snapshot_days[t], &info.grid, summaries);
+    for (per_t, info) in f.wheel_manifolds.iter().zip(&f.layout.wheel_classes) {
+        for (summaries, &day) in per_t.iter().zip(&f.layout.snapshot_days) {
+            let rows = cols.push(day, &info.grid, summaries);
             class.extend(std::iter::repeat_n(info.label.clone(), rows));
         }
     }
@@ -152,10 +153,9 @@ fn rail_manifold(f: &Forecast) -> Table {
     let mut cols = ManifoldColumns::default();
     let (mut rail, mut section, mut track, mut side) =
         (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-    for (r, per_t) in f.rail_manifolds.iter().enumerate() {
-        let info = &f.layout.rails[r];
-        for (t, summaries) in per_t.iter().enumerate() {
-            let rows = cols.push(f.layout.snapshot_days[t], &info.grid, summaries);
+    for (per_t, info) in f.rail_manifolds.iter().zip(&f.layout.rails) {
+        for (summaries, &day) in per_t.iter().zip(&f.layout.snapshot_days) {
+            let rows = cols.push(day, &info.grid, summaries);
             rail.extend(std::iter::repeat_n(info.label.clone(), rows));
             section.extend(std::iter::repeat_n(info.section.clone(), rows));
             track.extend(std::iter::repeat_n(info.track.clone(), rows));
@@ -260,8 +260,8 @@ fn measure_bands(f: &Forecast) -> Table {
         Vec::new(),
         Vec::new(),
     );
-    for (c, per_t) in f.wheel_measures.iter().enumerate() {
-        for (t, m) in per_t.iter().enumerate() {
+    for (per_t, info) in f.wheel_measures.iter().zip(&f.layout.wheel_classes) {
+        for (m, &day) in per_t.iter().zip(&f.layout.snapshot_days) {
             let rows: [(&str, &Spread); 4] = [
                 ("sd_mm", &m.sd),
                 ("sh_mm", &m.sh),
@@ -269,8 +269,8 @@ fn measure_bands(f: &Forecast) -> Table {
                 ("radius_loss_mm", &m.radius_loss),
             ];
             for (name, s) in rows {
-                class.push(f.layout.wheel_classes[c].label.clone());
-                time.push(f.layout.snapshot_days[t]);
+                class.push(info.label.clone());
+                time.push(day);
                 measure.push(name.to_string());
                 mean.push(s.mean / MM);
                 sd.push(s.sd / MM);
