@@ -777,3 +777,16 @@ fn inconsistent_grids_and_horizons_are_refused_and_nan_values_do_not_break_the_r
     assert!(text(&files, "wheel_measures.csv").contains("NaN"));
     assert!(files.contains_key("summary.md"));
 }
+
+#[test]
+fn one_and_two_threads_give_identical_bytes() {
+    let result = whole();
+    let run = |threads: usize, name: &str| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| forecast_files(&result, name))
+    };
+    assert_eq!(run(1, "threads-1"), run(2, "threads-2"));
+}
