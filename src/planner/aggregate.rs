@@ -11,8 +11,10 @@
 //! * **Wheel manifolds** pool every [`WheelObservation`](super::record::WheelObservation) of
 //!   a wheel class and snapshot — all vehicles of all samples — on the class's grid: the
 //!   fleet's distribution of that wheel position's depth profile. Rail manifolds are per
-//!   rail and snapshot. Manifolds are built one at a time, so peak memory is one manifold's
-//!   sample sets (exact quantiles keep every value: observations × grid points × 16 bytes).
+//!   rail and snapshot. Each manifold is built, summarised and dropped in turn (classes on
+//!   rayon's threads, each in its fixed pooled order, so the thread count changes no bit);
+//!   peak memory is one manifold per thread (exact quantiles keep every value:
+//!   observations × grid points × 8 bytes).
 //! * **Measures** (Sd, Sh, qR, radius loss, diameter per class and snapshot; vertical, side,
 //!   45° wear and worn area per rail and snapshot) get mean, standard deviation and p05,
 //!   p50, p95 ([`Spread`]).

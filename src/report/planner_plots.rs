@@ -349,6 +349,56 @@ fn depth_curve(
         .collect()
 }
 
+/// The nominal profile of a class, mm.
+fn nominal_curve(class: &WheelClassInfo) -> Curve {
+    let g = &class.grid;
+    let points = (0..g.len())
+        .map(|i| (g.y_m[i] / MM, g.z_m[i] / MM))
+        .collect();
+    curve("nominal", GREY, points, false)
+}
+
+/// Adds a class's mean worn profile and its mean ± 2σ worn profiles to `panel`.
+fn add_worn_profiles(
+    panel: &mut BandPanel,
+    class: &WheelClassInfo,
+    s: &[PositionSummary],
+    colour: RGBColor,
+) {
+    let sd = |p: &PositionSummary| p.variance.sqrt();
+    let side = &class.side;
+    let mean = worn_curve(class, s, |p| p.mean);
+    let lo = worn_curve(class, s, |p| p.mean - 2.0 * sd(p));
+    let hi = worn_curve(class, s, |p| p.mean + 2.0 * sd(p));
+    panel
+        .curves
+        .push(curve(&format!("side {side}: mean"), colour, mean, false));
+    panel
+        .curves
+        .push(curve(&format!("side {side}: mean ± 2σ"), colour, lo, true));
+    panel.curves.push(curve("", colour, hi, true));
+}
+
+/// Adds a class's depth band (p05–p95) and mean depth to `panel`.
+fn add_depth(
+    panel: &mut BandPanel,
+    class: &WheelClassInfo,
+    s: &[PositionSummary],
+    colour: RGBColor,
+) {
+    let side = &class.side;
+    panel.bands.push(Band {
+        label: format!("side {side}: p05–p95"),
+        colour,
+        lower: depth_curve(class, s, |p| p.p05),
+        upper: depth_curve(class, s, |p| p.p95),
+    });
+    let mean = depth_curve(class, s, |p| p.mean);
+    panel
+        .curves
+        .push(curve(&format!("side {side}: mean"), colour, mean, false));
+}
+
 /// The profile and depth panels of one axle of a vehicle type at the last snapshot.
 fn axle_panels(f: &Forecast, classes: &[usize], axle: u32) -> [BandPanel; 2] {
     let last = f.layout.snapshot_days.len().saturating_sub(1);
@@ -374,38 +424,11 @@ fn axle_panels(f: &Forecast, classes: &[usize], axle: u32) -> [BandPanel; 2] {
         let Some(s) = f.wheel_manifolds.get(c).and_then(|m| m.get(last)) else {
             continue;
         };
-        let colour = series_colour(k);
         if k == 0 {
-            let nominal = (0..info.grid.len())
-                .map(|i| (info.grid.y_m[i] / MM, info.grid.z_m[i] / MM))
-                .collect();
-            profile.curves.push(curve("nominal", GREY, nominal, false));
+            profile.curves.push(nominal_curve(info));
         }
-        let side = &info.side;
-        let sd = |p: &PositionSummary| p.variance.sqrt();
-        let mean = worn_curve(info, s, |p| p.mean);
-        let lo = worn_curve(info, s, |p| p.mean - 2.0 * sd(p));
-        let hi = worn_curve(info, s, |p| p.mean + 2.0 * sd(p));
-        profile
-            .curves
-            .push(curve(&format!("side {side}: mean"), colour, mean, false));
-        profile
-            .curves
-            .push(curve(&format!("side {side}: mean ± 2σ"), colour, lo, true));
-        profile.curves.push(curve("", colour, hi, true));
-        depth.bands.push(Band {
-            label: format!("side {side}: p05–p95"),
-            colour,
-            lower: depth_curve(info, s, |p| p.p05),
-            upper: depth_curve(info, s, |p| p.p95),
-        });
-        let mean_depth = depth_curve(info, s, |p| p.mean);
-        depth.curves.push(curve(
-            &format!("side {side}: mean"),
-            colour,
-            mean_depth,
-            false,
-        ));
+        add_worn_profiles(&mut profile, info, s, series_colour(k));
+        add_depth(&mut depth, info, s, series_colour(k));
     }
     [profile, depth]
 }
