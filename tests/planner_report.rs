@@ -516,6 +516,22 @@ fn time_to_limit_fraction_and_censoring_match_a_hand_count() {
     }
     // The table: censored rows have an empty (null) day and limit.
     let files = forecast_files(&whole(), "ttl");
+    // The summary's fraction over every wheel of the type.
+    let reached: usize = done_samples()
+        .iter()
+        .map(|&s| {
+            (0..VEHICLES)
+                .flat_map(|v| (0..CLASSES).map(move |c| (v, c)))
+                .filter(|&(v, c)| limit_day(s, v, c).is_some())
+                .count()
+        })
+        .sum();
+    let all = done_samples().len() * VEHICLES * CLASSES;
+    let summary = text(&files, "summary.md");
+    assert!(
+        summary.contains(&format!("({reached} of {all})")),
+        "{summary}"
+    );
     let table = text(&files, "time_to_limit.csv");
     let mut lines = table.lines();
     assert_eq!(

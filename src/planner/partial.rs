@@ -91,7 +91,8 @@ fn json_error(path: &Path, e: serde_json::Error) -> PartialError {
 }
 
 /// Writes `result` to `path` (through a hidden sibling file renamed into place, so a failed
-/// write leaves no partial file that looks complete).
+/// write leaves no partial file that looks complete). A shard writes it into its output
+/// folder: `write_partial(&out.file(PARTIAL_FILE_NAME), &result)`.
 pub fn write_partial(path: &Path, result: &PlanResult) -> Result<(), PartialError> {
     if let Some((field, value)) = first_non_finite(result) {
         return Err(PartialError::NonFinite {
@@ -100,19 +101,31 @@ pub fn write_partial(path: &Path, result: &PlanResult) -> Result<(), PartialErro
             value,
         });
     }
-    let text = serde_json::to_string(&EnvelopeOut {
-        format: PARTIAL_FORMAT,
-        format_version: PARTIAL_FORMAT_VERSION,
-        result,
-    })
-    .map_err(|e| json_error(path, e))?;
     let name = path
         .file_name()
         .and_then(|n| n.to_str())
         .unwrap_or(PARTIAL_FILE_NAME);
     let tmp = path.with_file_name(format!(".{name}.tmp"));
-    std::fs::write(&tmp, text).map_err(io_error(&tmp))?;
+    let written = stream_json(&tmp, result);
+    if written.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    written?;
     std::fs::rename(&tmp, path).map_err(io_error(path))
+}
+
+/// Streams the envelope of `result` into a new file at `path` (no full copy in memory).
+fn stream_json(path: &Path, result: &PlanResult) -> Result<(), PartialError> {
+    use std::io::Write as _;
+    let file = std::fs::File::create(path).map_err(io_error(path))?;
+    let mut out = std::io::BufWriter::new(file);
+    let envelope = EnvelopeOut {
+        format: PARTIAL_FORMAT,
+        format_version: PARTIAL_FORMAT_VERSION,
+        result,
+    };
+    serde_json::to_writer(&mut out, &envelope).map_err(|e| json_error(path, e))?;
+    out.flush().map_err(io_error(path))
 }
 
 /// Reads a partial file written by [`write_partial`].

@@ -20,7 +20,7 @@
 use std::fmt::Write as _;
 
 use crate::fleet::reprofiling::en15313_limits;
-use crate::planner::aggregate::{Forecast, Spread};
+use crate::planner::aggregate::{binomial_fraction, Forecast, Spread};
 use crate::planner::record::PlanResult;
 use crate::profile::MM;
 
@@ -215,9 +215,10 @@ fn wheels_section(s: &mut String, f: &Forecast) {
     let _ = writeln!(
         s,
         "| vehicle type | worst class | Sd mean ± sd [mm] | Sd p05 – p95 [mm] | EN 15313 Sd min \
-         [mm] | wheels reaching a limit | median time to limit [days] |"
+         [mm] | its wheels reaching a limit | its median time to limit [days] | all wheels \
+         of the type reaching a limit |"
     );
-    let _ = writeln!(s, "|---|---|---:|---:|---:|---:|---:|");
+    let _ = writeln!(s, "|---|---|---:|---:|---:|---:|---:|---:|");
     let last = f.layout.snapshot_days.len().saturating_sub(1);
     for t in vehicle_types(f) {
         let found = worst_class(f, &t).and_then(|c| {
@@ -230,33 +231,44 @@ fn wheels_section(s: &mut String, f: &Forecast) {
             ))
         });
         let Some((c, sd, ttl, info)) = found else {
-            let _ = writeln!(s, "| {} | – | – | – | – | – | – |", cell(&t));
+            let _ = writeln!(s, "| {} | – | – | – | – | – | – | – |", cell(&t));
             continue;
         };
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} |",
             cell(&t),
             cell(&info.label),
             mean_sd_mm(sd),
             band_mm(sd),
             num(sd_limit_mm(f, c), 1),
-            fraction_text(ttl),
-            num(ttl.days.p50, 0)
+            fraction_text(ttl.reached, ttl.wheels),
+            num(ttl.days.p50, 0),
+            type_fraction(f, &t)
         );
     }
     let _ = writeln!(s);
 }
 
-/// `12.5 % ± 2.1 % (5 of 40)`.
-fn fraction_text(t: &crate::planner::aggregate::LimitSpread) -> String {
+/// `12.5 % ± 2.1 % (5 of 40)`: a fraction with its binomial standard error.
+fn fraction_text(reached: u64, wheels: u64) -> String {
+    let (f, se) = binomial_fraction(reached, wheels);
     format!(
-        "{} % ± {} % ({} of {})",
-        num(100.0 * t.fraction, 1),
-        num(100.0 * t.fraction_se, 1),
-        t.reached,
-        t.wheels
+        "{} % ± {} % ({reached} of {wheels})",
+        num(100.0 * f, 1),
+        num(100.0 * se, 1)
     )
+}
+
+/// The fraction of all wheels of a vehicle type (every class) reaching a limit.
+fn type_fraction(f: &Forecast, vehicle_type: &str) -> String {
+    let (reached, wheels) = f
+        .time_to_limit
+        .iter()
+        .zip(&f.layout.wheel_classes)
+        .filter(|(_, c)| c.vehicle_type == vehicle_type)
+        .fold((0, 0), |(r, w), (t, _)| (r + t.reached, w + t.wheels));
+    fraction_text(reached, wheels)
 }
 
 fn limits_section(s: &mut String, f: &Forecast) {
@@ -277,7 +289,7 @@ fn limits_section(s: &mut String, f: &Forecast) {
             s,
             "| {} | {} | {} / {} / {} | {} / {} / {} |",
             cell(&info.label),
-            fraction_text(t),
+            fraction_text(t.reached, t.wheels),
             num(t.days.p05, 0),
             num(t.days.p50, 0),
             num(t.days.p95, 0),
