@@ -11,6 +11,9 @@ pub mod seeds;
 pub mod shard;
 
 pub use aggregate::{FoldError, Forecast};
-pub use partial::{merge_results, read_partial, write_partial, MergeError, PartialError};
+pub use partial::{
+    merge_results, read_and_merge, read_partial, write_partial, MergeError, PartialError,
+    ShardFilesError,
+};
 pub use seeds::{sample_rng, Purpose};
 pub use shard::Shard;

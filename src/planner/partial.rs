@@ -361,6 +361,24 @@ fn claim(
     Ok(())
 }
 
+/// Reading or merging shard partial files failed.
+#[derive(Debug, thiserror::Error)]
+pub enum ShardFilesError {
+    #[error(transparent)]
+    Read(#[from] PartialError),
+    #[error(transparent)]
+    Merge(#[from] MergeError),
+}
+
+/// Reads every partial file of `paths` and merges them (what `railwear merge` does).
+pub fn read_and_merge(paths: &[PathBuf]) -> Result<PlanResult, ShardFilesError> {
+    let parts = paths
+        .iter()
+        .map(|p| read_partial(p))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(merge_results(parts)?)
+}
+
 /// The first layout field in which `a` and `b` differ, with a short description.
 pub fn layout_difference(a: &PlanLayout, b: &PlanLayout) -> Option<(String, String)> {
     let scalar = |name: &str, x: String, y: String| {
@@ -541,5 +559,23 @@ mod tests {
         assert!(matches!(merge_results(vec![]), Err(MergeError::Empty)));
         let err = merge_results(vec![result("1/2", &[7])]).unwrap_err();
         assert!(matches!(err, MergeError::SampleOutOfPlan { sample: 7, .. }));
+    }
+
+    #[test]
+    fn reading_and_merging_files_names_a_missing_file() {
+        let dir = std::env::temp_dir().join(format!("railwear-merge-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let (a, b) = (dir.join("a.json"), dir.join("b.json"));
+        write_partial(&a, &result("1/2", &[0, 2])).unwrap();
+        write_partial(&b, &result("2/2", &[1, 3])).unwrap();
+        let merged = read_and_merge(&[a.clone(), b]).unwrap();
+        assert_eq!(merged.records.len(), 4);
+        assert!(merged.not_run.is_empty());
+        let missing = dir.join("missing.json");
+        let err = read_and_merge(&[a, missing.clone()])
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains(&missing.display().to_string()), "{err}");
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }
