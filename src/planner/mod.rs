@@ -1,11 +1,25 @@
-//! The Monte Carlo planner: the sample plan and its random streams, shards, and (with the
-//! operation and vehicle layers) the deterministic-core calls per sample.
+//! The Monte Carlo planner (seed 003 §7): sample operation histories, friction states and
+//! wear-coefficient factors; drive the deterministic core (steady curving → contact → wear
+//! law → profile update) through shared reference trajectories; aggregate the sampled wheel
+//! and rail profiles and maintenance measures into manifolds and distributions.
 //!
-//! This module is being built up in stages; today it holds the reproducibility machinery
-//! that every other part relies on: per-sample streams ([`seeds`]) and shards ([`shard`]).
+//! | stage | file |
+//! |---|---|
+//! | `[planner]` settings of a scenario | [`settings`] |
+//! | load cells from a reference operation sample | [`cells`] |
+//! | wear loads of one cell (steady curving) | [`quasi_static`] |
+//! | reference wheel/rail trajectories = the wear-load cache | [`trajectory`] |
+//! | one Monte Carlo sample | [`sample`] |
+//! | the run: layout, rayon over samples, shards | [`engine`] |
+//! | per-sample records (the partial accumulators) | [`record`] |
+//! | shard files and merge | [`partial`] |
+//! | folding records into manifolds and distributions | [`aggregate`] |
+//! | per-sample random streams, shards | [`seeds`], [`shard`] |
 
+pub mod aggregate;
 pub mod cells;
 pub mod engine;
+pub mod partial;
 pub mod quasi_static;
 pub mod record;
 pub mod sample;
@@ -14,5 +28,10 @@ pub mod settings;
 pub mod shard;
 pub mod trajectory;
 
+pub use aggregate::{FoldError, Forecast};
+pub use partial::{
+    merge_results, read_and_merge, read_partial, write_partial, MergeError, PartialError,
+    ShardFilesError,
+};
 pub use seeds::{sample_rng, Purpose};
 pub use shard::Shard;
