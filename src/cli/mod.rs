@@ -70,6 +70,12 @@ pub enum Command {
     /// scenario into reports/default): wheel and rail profile manifolds, maintenance
     /// measures, time to limit, workshop load, summary.md.
     Run(run::RunArgs),
+    /// Merge the partial results of `railwear run --shard K/N` runs (e.g. a Slurm job
+    /// array) into the report one run gives, bit for bit.
+    Merge(run::MergeArgs),
+    /// Reprofiling-interval study: per preventive interval, wheel life in km, material
+    /// turned off, probability of reaching a limit before the interval, workshop load.
+    ReprofilingStudy(run::StudyArgs),
 }
 
 /// A failed command: a user error (exit 1) or an internal one (exit 2).
@@ -121,5 +127,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Dynamics(args) => vehicle::dynamics(&args),
         Command::Simulate(args) => simulate::run(&args),
         Command::Run(args) => run::run(&args),
+        Command::Merge(args) => run::merge(&args),
+        Command::ReprofilingStudy(args) => run::study(&args),
     }
 }

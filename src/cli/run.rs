@@ -4,14 +4,15 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{anyhow, Context};
+use anyhow::anyhow;
 use clap::Args;
 
 use super::CliError;
 use crate::planner::engine::{plan, PlanOptions};
 use crate::planner::record::PlanResult;
-use crate::planner::Shard;
+use crate::planner::{read_and_merge, write_partial, Shard};
 use crate::report::output::OutputDir;
+use crate::report::planner_report::write_forecast;
 use crate::scenario::Scenario;
 
 /// The bundled default scenario and its report folder.
@@ -77,7 +78,9 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
     }
     if let Some(m) = a.max_minutes {
         if !(m.is_finite() && m > 0.0) {
-            return Err(anyhow!("--max-minutes must be a positive number of minutes, got {m}").into());
+            return Err(
+                anyhow!("--max-minutes must be a positive number of minutes, got {m}").into(),
+            );
         }
     }
     if a.threads == Some(0) {
@@ -119,13 +122,229 @@ fn failed(r: &PlanResult) -> usize {
         .count()
 }
 
-/// A shard writes its partial results only; a whole run the report (and its partial, so a
-/// run can later be merged with others of the same plan).
+/// A shard writes its partial results (for `railwear merge`); a whole run the report.
 fn write_result(out: &OutputDir, result: &PlanResult, shard_only: bool) -> Result<(), CliError> {
-    let json = serde_json::to_vec(result).context("serialising the partial results")?;
-    out.write("partial.json", &json)?;
-    if !shard_only {
-        let _ = result;
+    if shard_only {
+        write_partial(&out.file(PARTIAL_FILE), result)?;
+    } else {
+        write_forecast(out, result)?;
     }
+    Ok(())
+}
+
+/// The partial-results file of a shard's output folder.
+pub const PARTIAL_FILE: &str = "partial.json";
+
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// Output folders of `railwear run --shard K/N` (each holding partial.json), or the
+    /// partial.json files themselves.
+    #[arg(required = true)]
+    pub shards: Vec<PathBuf>,
+    /// Output folder of the merged report, written atomically.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Replace an existing output folder.
+    #[arg(long)]
+    pub overwrite: bool,
+}
+
+/// Merges shards into the report a single run gives, bit for bit.
+pub fn merge(a: &MergeArgs) -> Result<(), CliError> {
+    let paths: Vec<PathBuf> = a
+        .shards
+        .iter()
+        .map(|p| {
+            if p.is_dir() {
+                p.join(PARTIAL_FILE)
+            } else {
+                p.clone()
+            }
+        })
+        .collect();
+    let out = OutputDir::create(&a.out, a.overwrite)?;
+    let result = read_and_merge(&paths)?;
+    write_forecast(&out, &result)?;
+    let done = out.commit()?;
+    eprintln!(
+        "merged {} shard(s) into {} ({} samples, {} failed, {} not run)",
+        paths.len(),
+        done.display(),
+        result.records.len(),
+        failed(&result),
+        result.not_run.len()
+    );
+    Ok(())
+}
+
+#[derive(Debug, Args)]
+pub struct StudyArgs {
+    /// Scenario file.
+    pub scenario: PathBuf,
+    /// Preventive reprofiling intervals to compare, km, comma-separated (the fleet's limits
+    /// apply as well; a row without interval is added as the reference).
+    #[arg(long, value_delimiter = ',', required = true)]
+    pub intervals_km: Vec<f64>,
+    /// Monte Carlo samples (default: the scenario's run.samples).
+    #[arg(long)]
+    pub samples: Option<u32>,
+    /// Master seed (default: the scenario's run.seed).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Worker threads (default: one per core).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Output folder (default: reports/<scenario stem>_reprofiling).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Replace an existing output folder.
+    #[arg(long)]
+    pub overwrite: bool,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// `railwear reprofiling-study`: per interval, wheel life, material turned off, probability
+/// of reaching a limit first, workshop load.
+pub fn study(a: &StudyArgs) -> Result<(), CliError> {
+    use crate::planner::study::interval_figures;
+    use crate::report::tables::{write_tables, ColumnData, Table, TextFile};
+    let scenario = Scenario::load(&a.scenario)?;
+    for &km in &a.intervals_km {
+        if !(km.is_finite() && km > 0.0) {
+            return Err(anyhow!("--intervals-km: {km} is not a positive distance in km").into());
+        }
+    }
+    let samples = a.samples.unwrap_or(scenario.run.samples).max(1);
+    let target = a.out.clone().unwrap_or_else(|| {
+        let stem = a
+            .scenario
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or("scenario");
+        PathBuf::from("reports").join(format!("{stem}_reprofiling"))
+    });
+    let out = OutputDir::create(&target, a.overwrite)?;
+    let base = scenario.fleet.reprofiling.clone();
+    let mut intervals: Vec<Option<f64>> = vec![None];
+    intervals.extend(a.intervals_km.iter().map(|km| Some(km * 1000.0)));
+    let policies: Vec<_> = intervals
+        .iter()
+        .map(|i| {
+            let mut p = base.clone();
+            p.interval_m = *i;
+            p
+        })
+        .collect();
+    let options = PlanOptions {
+        samples,
+        seed: a.seed.unwrap_or(scenario.run.seed),
+        threads: a.threads,
+        shard: Shard::WHOLE,
+        max_minutes: None,
+        progress: !a.quiet,
+    };
+    let results = crate::planner::engine::plan_policies(&scenario, &options, &policies)?;
+    let usable = scenario
+        .fleet
+        .vehicles
+        .first()
+        .and_then(|v| {
+            let t = &scenario.fleet.vehicle_types[v.vehicle_type];
+            v.wheels.first().map(|w| w.diameter_m - t.scrap_diameter_m)
+        })
+        .unwrap_or(0.0);
+    let figures: Vec<_> = results
+        .iter()
+        .zip(&intervals)
+        .map(|(r, i)| interval_figures(r, *i, usable))
+        .collect();
+    let label = |i: Option<f64>| i.map_or("limits only".to_string(), |m| format!("{:.0}", m / 1e3));
+    let table = Table::new("reprofiling_study")
+        .with(
+            "interval_km",
+            ColumnData::OptF64(
+                figures
+                    .iter()
+                    .map(|f| f.interval_m.map(|m| m / 1e3))
+                    .collect(),
+            ),
+        )
+        .with(
+            "samples",
+            ColumnData::U64(figures.iter().map(|f| f.samples as u64).collect()),
+        )
+        .with(
+            "wheel_life_km_mean",
+            ColumnData::F64(figures.iter().map(|f| f.wheel_life_m.mean / 1e3).collect()),
+        )
+        .with(
+            "wheel_life_km_p05",
+            ColumnData::F64(figures.iter().map(|f| f.wheel_life_m.p05 / 1e3).collect()),
+        )
+        .with(
+            "wheel_life_km_p95",
+            ColumnData::F64(figures.iter().map(|f| f.wheel_life_m.p95 / 1e3).collect()),
+        )
+        .with(
+            "turned_off_cm3_per_1000km",
+            ColumnData::F64(
+                figures
+                    .iter()
+                    .map(|f| f.volume_per_1000km_m3 * 1e6)
+                    .collect(),
+            ),
+        )
+        .with(
+            "p_limit_before_interval",
+            ColumnData::F64(figures.iter().map(|f| f.limit_before_interval).collect()),
+        )
+        .with(
+            "wheelsets_per_month_mean",
+            ColumnData::F64(figures.iter().map(|f| f.wheelsets_per_month.mean).collect()),
+        )
+        .with(
+            "wheelsets_per_month_p05",
+            ColumnData::F64(figures.iter().map(|f| f.wheelsets_per_month.p05).collect()),
+        )
+        .with(
+            "wheelsets_per_month_p95",
+            ColumnData::F64(figures.iter().map(|f| f.wheelsets_per_month.p95).collect()),
+        );
+    let mut text = format!(
+        "# Reprofiling study — {}\n\nScenario file: `{}`; {} samples, seed {}; horizon {} days.\n\
+         Wheel life = mean km between turnings × (D₀ − D_scrap) / mean cut.\n\n\
+         | interval km | wheel life km (p05–p95) | turned off cm³/1000 km | P(limit before interval) | wheelsets turned per month (p05–p95) |\n|---|---|---|---|---|\n",
+        scenario.name,
+        a.scenario.display(),
+        samples,
+        options.seed,
+        scenario.run.horizon_days
+    );
+    for f in &figures {
+        text.push_str(&format!(
+            "| {} | {:.0} ({:.0}–{:.0}) | {:.1} | {:.2} | {:.1} ({:.1}–{:.1}) |\n",
+            label(f.interval_m),
+            f.wheel_life_m.mean / 1e3,
+            f.wheel_life_m.p05 / 1e3,
+            f.wheel_life_m.p95 / 1e3,
+            f.volume_per_1000km_m3 * 1e6,
+            f.limit_before_interval,
+            f.wheelsets_per_month.mean,
+            f.wheelsets_per_month.p05,
+            f.wheelsets_per_month.p95
+        ));
+    }
+    write_tables(
+        &out,
+        &[table],
+        &[TextFile {
+            name: "summary.md".into(),
+            text,
+        }],
+    )?;
+    let done = out.commit()?;
+    eprintln!("wrote {}", done.display());
     Ok(())
 }

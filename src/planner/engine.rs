@@ -14,7 +14,6 @@
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
 use std::time::Instant;
 
@@ -136,7 +135,11 @@ struct RailSpec {
     mix: Vec<(usize, usize, f64)>,
 }
 
-fn rails_of(files: &mut ProfileFiles, paths: &[PathBuf; 2], gauge_m: f64) -> Result<Rails, PlannerError> {
+fn rails_of(
+    files: &mut ProfileFiles,
+    paths: &[PathBuf; 2],
+    gauge_m: f64,
+) -> Result<Rails, PlannerError> {
     Ok(Rails {
         profiles: [
             files.get(&paths[0], ProfileKind::Rail)?,
@@ -149,7 +152,9 @@ fn rails_of(files: &mut ProfileFiles, paths: &[PathBuf; 2], gauge_m: f64) -> Res
 
 fn width_m(p: &Profile) -> f64 {
     let ys = p.points().iter().map(|q| q.x);
-    let (lo, hi) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| (a.min(y), b.max(y)));
+    let (lo, hi) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| {
+        (a.min(y), b.max(y))
+    });
     hi - lo
 }
 
@@ -207,12 +212,15 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
         let profiles = &start_sets[set].1;
         let mut sd = Vec::new();
         for (p, path) in profiles.iter().zip(&paths) {
-            let m = crate::profile::measures::wheel_measures(p).map_err(|e| PlannerError::Input {
-                file: path.clone(),
-                message: format!("wheel measures of the initial profile: {e}"),
-            })?;
+            let m =
+                crate::profile::measures::wheel_measures(p).map_err(|e| PlannerError::Input {
+                    file: path.clone(),
+                    message: format!("wheel measures of the initial profile: {e}"),
+                })?;
             sd.push(m.flange_thickness);
-            let breaches = fleet.reprofiling.breaches(&m, v.wheels.first().map_or(0.0, |w| w.diameter_m));
+            let breaches = fleet
+                .reprofiling
+                .breaches(&m, v.wheels.first().map_or(0.0, |w| w.diameter_m));
             if let Some(b) = breaches.first() {
                 return Err(PlannerError::Input {
                     file: fleet.source.clone(),
@@ -315,7 +323,9 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
             (cell.leading_two_share * 10.0).round() as i64,
             paths,
             rails.gauge_m.to_bits(),
-            mix.iter().map(|m| (m.0, m.1, m.2.to_bits())).collect::<Vec<_>>()
+            mix.iter()
+                .map(|m| (m.0, m.1, m.2.to_bits()))
+                .collect::<Vec<_>>()
         );
         let spec_index = match rail_keys.iter().position(|k| *k == key) {
             Some(i) => i,
@@ -378,12 +388,18 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
                     .collect::<Vec<_>>()
                     .join(", ")
             ),
-            format!("wear-coefficient factor per sample, log-normal, median 1, log-sd {}", p.wear_log_sd),
+            format!(
+                "wear-coefficient factor per sample, log-normal, median 1, log-sd {}",
+                p.wear_log_sd
+            ),
         ],
         settings: vec![
             ("wear law".into(), format!("{:?}", p.wear_law)),
             ("step".into(), format!("{:?}", p.step)),
-            ("profile nodes (wheel, rail)".into(), format!("{}, {}", p.wheel_nodes, p.rail_nodes)),
+            (
+                "profile nodes (wheel, rail)".into(),
+                format!("{}, {}", p.wheel_nodes, p.rail_nodes),
+            ),
             ("grid points".into(), p.grid_points.to_string()),
             (
                 "load cells".into(),
@@ -396,11 +412,22 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
                         .map(|(c, t)| format!("{}: {}", t.id, c.len()))
                         .collect::<Vec<_>>()
                         .join(", "),
-                    rail_specs.iter().filter(|s| s.cell.radius_m.is_some()).count()
+                    rail_specs
+                        .iter()
+                        .filter(|s| s.cell.radius_m.is_some())
+                        .count()
                 ),
             ),
-            ("loads".into(), "quasi-static curving per load cell; straight track (R > 3000 m) without wear".into()),
-            ("coupling".into(), "wheels wear against the nominal rails; rails against the fleet's initial wheels".into()),
+            (
+                "loads".into(),
+                "quasi-static curving per load cell; straight track (R > 3000 m) without wear"
+                    .into(),
+            ),
+            (
+                "coupling".into(),
+                "wheels wear against the nominal rails; rails against the fleet's initial wheels"
+                    .into(),
+            ),
         ],
     };
     Ok(Prepared {
@@ -435,7 +462,9 @@ fn traffic_mix(
         let n = h
             .runs
             .iter()
-            .filter(|r| r.section as usize == cell.section && section.track_use(r.direction) == cell.track)
+            .filter(|r| {
+                r.section as usize == cell.section && section.track_use(r.direction) == cell.track
+            })
             .count();
         axles[t] += n as f64 * f64::from(fleet.vehicle_types[t].axles);
     }
@@ -574,60 +603,80 @@ fn rail_trajectory<'a>(
 
 /// Runs the plan's samples of `options.shard`.
 pub fn plan(scenario: &Scenario, options: &PlanOptions) -> Result<PlanResult, PlannerError> {
+    let policy = scenario.fleet.reprofiling.clone();
+    let mut results = plan_policies(scenario, options, std::slice::from_ref(&policy))?;
+    Ok(results.remove(0))
+}
+
+/// Runs the plan once per reprofiling policy, sharing the wear trajectories (the policy
+/// decides when wheels are turned, not how they wear): the reprofiling study.
+pub fn plan_policies(
+    scenario: &Scenario,
+    options: &PlanOptions,
+    policies: &[crate::fleet::ReprofilingPolicy],
+) -> Result<Vec<PlanResult>, PlannerError> {
     let started = Instant::now();
     let prepared = prepare(scenario, options)?;
     let mut scenario = scenario.clone();
     scenario.run.seed = options.seed;
     let trajectories = build_trajectories(&scenario, &prepared)?;
-    let ctx = SampleContext {
-        scenario: &scenario,
-        trajectories: &trajectories,
-        snapshot_days: &prepared.layout.snapshot_days,
-        rails_total: prepared.layout.rails.len(),
+    let pool = match options.threads {
+        Some(n) => Some(
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .map_err(|e| PlannerError::Threads(n, e.to_string()))?,
+        ),
+        None => None,
     };
     let indices: Vec<u32> = options
         .shard
         .samples(u64::from(options.samples))
         .map(|i| i as u32)
         .collect();
-    let bar = progress_bar(options.progress, indices.len() as u64);
+    let bar = progress_bar(options.progress, (indices.len() * policies.len()) as u64);
     let deadline = options.max_minutes.map(|m| m * 60.0);
-    let stopped = AtomicBool::new(false);
-    let run_one = |&i: &u32| -> Option<SampleRecord> {
-        if deadline.is_some_and(|d| started.elapsed().as_secs_f64() > d) {
-            stopped.store(true, Ordering::Relaxed);
-            return None;
+    let mut results = Vec::with_capacity(policies.len());
+    for policy in policies {
+        let ctx = SampleContext {
+            scenario: &scenario,
+            trajectories: &trajectories,
+            snapshot_days: &prepared.layout.snapshot_days,
+            rails_total: prepared.layout.rails.len(),
+            policy,
+        };
+        let run_one = |&i: &u32| -> Option<SampleRecord> {
+            if deadline.is_some_and(|d| started.elapsed().as_secs_f64() > d) {
+                return None;
+            }
+            let r = run_sample(&ctx, i);
+            bar.inc(1);
+            Some(r)
+        };
+        let outcomes: Vec<Option<SampleRecord>> = match &pool {
+            Some(p) => p.install(|| indices.par_iter().map(run_one).collect()),
+            None => indices.par_iter().map(run_one).collect(),
+        };
+        let mut records = Vec::new();
+        let mut not_run = Vec::new();
+        for (i, o) in indices.iter().zip(outcomes) {
+            match o {
+                Some(r) => records.push(r),
+                None => not_run.push(*i),
+            }
         }
-        let r = run_sample(&ctx, i);
-        bar.inc(1);
-        Some(r)
-    };
-    let outcomes: Vec<Option<SampleRecord>> = match options.threads {
-        Some(n) => rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build()
-            .map_err(|e| PlannerError::Threads(n, e.to_string()))?
-            .install(|| indices.par_iter().map(run_one).collect()),
-        None => indices.par_iter().map(run_one).collect(),
-    };
-    bar.finish_and_clear();
-    let mut records = Vec::new();
-    let mut not_run = Vec::new();
-    for (i, o) in indices.iter().zip(outcomes) {
-        match o {
-            Some(r) => records.push(r),
-            None => not_run.push(*i),
-        }
+        let cache = cache_stats(&trajectories, &scenario.planner.friction, &records);
+        results.push(PlanResult {
+            layout: prepared.layout.clone(),
+            shard: format!("{}/{}", options.shard.index, options.shard.count),
+            records,
+            not_run,
+            cache,
+            wall_seconds: started.elapsed().as_secs_f64(),
+        });
     }
-    let cache = cache_stats(&trajectories, &scenario.planner.friction, &records);
-    Ok(PlanResult {
-        layout: prepared.layout.clone(),
-        shard: format!("{}/{}", options.shard.index, options.shard.count),
-        records,
-        not_run,
-        cache,
-        wall_seconds: started.elapsed().as_secs_f64(),
-    })
+    bar.finish_and_clear();
+    Ok(results)
 }
 
 /// Wear-load evaluations computed, against those that evaluating every sample on its own

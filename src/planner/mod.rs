@@ -14,6 +14,7 @@
 //! | per-sample records (the partial accumulators) | [`record`] |
 //! | shard files and merge | [`partial`] |
 //! | folding records into manifolds and distributions | [`aggregate`] |
+//! | the reprofiling-interval study | [`study`] |
 //! | per-sample random streams, shards | [`seeds`], [`shard`] |
 
 pub mod aggregate;
@@ -26,6 +27,7 @@ pub mod sample;
 pub mod seeds;
 pub mod settings;
 pub mod shard;
+pub mod study;
 pub mod trajectory;
 
 pub use aggregate::{FoldError, Forecast};

@@ -119,17 +119,16 @@ impl<'a> QuasiStaticCore<'a> {
             cant_m: case.cant_m,
             speed_mps: case.speed_mps,
         };
-        let solution =
-            steady_curving_within(
-                &model,
-                &contacts,
-                &curve,
-                &settings,
-                ACCEPTED_RESIDUAL,
-                allow_settling,
-                start,
-            )
-                .map_err(|e| provider_err(&e))?;
+        let solution = steady_curving_within(
+            &model,
+            &contacts,
+            &curve,
+            &settings,
+            ACCEPTED_RESIDUAL,
+            allow_settling,
+            start,
+        )
+        .map_err(|e| provider_err(&e))?;
         self.worst_residual = self.worst_residual.max(solution.residual);
         let wheel_grids: Vec<WearGrid> = wheels.iter().map(WearGrid::new).collect();
         let rail_grids = [
@@ -159,7 +158,8 @@ impl<'a> QuasiStaticCore<'a> {
                     .iter()
                     .filter(|r| r.wheelset == p && r.side == Some(side));
                 for r in patches {
-                    self.patch.compute(&self.law, &local, settings.material, r)?;
+                    self.patch
+                        .compute(&self.law, &local, settings.material, r)?;
                     acc.add_patch(&PlacedPatch {
                         strips: &self.patch.strips,
                         s_wheel: r.s_wheel_m,

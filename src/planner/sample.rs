@@ -22,7 +22,6 @@ use rand::Rng;
 use rand_distr::{Distribution, LogNormal};
 
 use crate::fleet::{Fleet, TurningOutcome};
-use crate::profile::measures::WheelMeasures;
 use crate::operation::SampleSettings;
 use crate::planner::record::{
     RailMeasureRow, RailObservation, SampleFailure, SampleOutcome, SampleOutput, SampleRecord,
@@ -30,6 +29,7 @@ use crate::planner::record::{
 };
 use crate::planner::seeds::{sample_rng, Purpose};
 use crate::planner::trajectory::{RailTrajectory, WheelState, WheelTrajectory};
+use crate::profile::measures::WheelMeasures;
 use crate::scenario::Scenario;
 
 /// Seconds per day.
@@ -61,6 +61,8 @@ pub struct SampleContext<'a> {
     pub trajectories: &'a Trajectories<'a>,
     pub snapshot_days: &'a [f64],
     pub rails_total: usize,
+    /// The reprofiling policy (the fleet's, or a study's variant of it).
+    pub policy: &'a crate::fleet::ReprofilingPolicy,
 }
 
 struct Failure(&'static str, String);
@@ -220,7 +222,8 @@ fn run_vehicle(
     };
     let mut snapshot = 0;
     for (day, d) in daily_m.iter().enumerate() {
-        while snapshot < ctx.snapshot_days.len() && ctx.snapshot_days[snapshot].floor() as usize == day
+        while snapshot < ctx.snapshot_days.len()
+            && ctx.snapshot_days[snapshot].floor() as usize == day
         {
             record_wheels(ctx, v, snapshot, &state, kappa, traj, out)?;
             snapshot += 1;
@@ -274,7 +277,7 @@ fn check_and_turn(
     state: &mut VehicleRun,
     out: &mut SampleOutput,
 ) {
-    let policy = &ctx.scenario.fleet.reprofiling;
+    let policy = ctx.policy;
     let mut reasons: Vec<&'static str> = Vec::new();
     for (w, m) in measures.iter().enumerate() {
         let breaches = policy.breaches(&measures_of(m), state.diameter_m);
@@ -321,8 +324,14 @@ fn check_and_turn(
         }
     }
     let t = ctx.trajectories;
-    let sd_new = t.initial_sd_m[v].iter().cloned().fold(f64::INFINITY, f64::min);
-    let sd_worn = measures.iter().map(|m| m.sd_m).fold(f64::INFINITY, f64::min);
+    let sd_new = t.initial_sd_m[v]
+        .iter()
+        .cloned()
+        .fold(f64::INFINITY, f64::min);
+    let sd_worn = measures
+        .iter()
+        .map(|m| m.sd_m)
+        .fold(f64::INFINITY, f64::min);
     let scrap = ctx.scenario.fleet.vehicle_types[ctx.scenario.fleet.vehicles[v].vehicle_type]
         .scrap_diameter_m;
     let before = state.diameter_m;

@@ -166,7 +166,9 @@ impl PlannerSettings {
         let wheel_nodes = nodes("wheel_nodes", spec.wheel_nodes)?;
         let rail_nodes = nodes("rail_nodes", spec.rail_nodes)?;
         let friction = match &spec.friction {
-            Some(f) => check_friction(f).map_err(|(key, value, reason)| err(key, value, &reason))?,
+            Some(f) => {
+                check_friction(f).map_err(|(key, value, reason)| err(key, value, &reason))?
+            }
             None => DEFAULT_FRICTION.to_vec(),
         };
         let wear_log_sd = spec
@@ -196,8 +198,13 @@ fn check_snapshots(days: &[f64], horizon: f64) -> Result<Vec<f64>, String> {
     if days.is_empty() {
         return Err("give at least one snapshot time".into());
     }
-    if days.iter().any(|d| !d.is_finite() || *d < 0.0 || *d > horizon) {
-        return Err(format!("every time must lie in 0 … {horizon} days (the horizon)"));
+    if days
+        .iter()
+        .any(|d| !d.is_finite() || *d < 0.0 || *d > horizon)
+    {
+        return Err(format!(
+            "every time must lie in 0 … {horizon} days (the horizon)"
+        ));
     }
     if days.windows(2).any(|w| w[1] <= w[0]) {
         return Err("times must increase".into());
@@ -215,7 +222,11 @@ fn check_friction(f: &FrictionSpec) -> Result<Vec<(f64, f64)>, FieldError> {
             format!("needs one weight per value ({} values)", f.values.len()),
         ));
     }
-    if let Some(v) = f.values.iter().find(|v| !(v.is_finite() && **v > 0.0 && **v <= 1.0)) {
+    if let Some(v) = f
+        .values
+        .iter()
+        .find(|v| !(v.is_finite() && **v > 0.0 && **v <= 1.0))
+    {
         return Err((
             "friction.values",
             v.to_string(),

@@ -117,7 +117,11 @@ fn cell_loads(
             Some(previous) => {
                 // The update keeps the node count, so the previous loads fit the current
                 // nodes; the state moved by at most one step's depth.
-                let fits = previous.wheels.iter().zip(wheels).all(|(l, w)| l.depth.len() == w.len())
+                let fits = previous
+                    .wheels
+                    .iter()
+                    .zip(wheels)
+                    .all(|(l, w)| l.depth.len() == w.len())
                     && previous
                         .rails
                         .iter()
@@ -295,10 +299,26 @@ impl<'a> WheelTrajectory<'a> {
                 self.settings.wheel_nodes,
                 &mut self.scratch,
             )
-            .map_err(|e| format!("wheel {} update at {:.0} km: {e}", w + 1, last.distance_m / 1e3))?;
+            .map_err(|e| {
+                format!(
+                    "wheel {} update at {:.0} km: {e}",
+                    w + 1,
+                    last.distance_m / 1e3
+                )
+            })?;
             next.depths.push(self.grids[w].depths_of(&profile));
             next.measures.push(wheel_state(&profile, &self.initial[w])?);
             next.profiles.push(profile);
+        }
+        if std::env::var_os("RAILWEAR_TRACE").is_some() {
+            eprintln!(
+                "wheel step {} to {:.0} km ({} cells, {} evaluations, {} reused)",
+                self.steps.len(),
+                next.distance_m / 1e3,
+                self.cells.len(),
+                self.evaluations,
+                self.reused
+            );
         }
         self.steps.push(next);
         // Tables of the previous state are never asked for again.
@@ -351,7 +371,12 @@ impl<'a> WheelTrajectory<'a> {
     }
 
     fn locate(&self, x_m: f64) -> Result<(usize, f64), String> {
-        locate(self.steps.iter().map(|s| s.distance_m), x_m, &self.failure, self.stationary)
+        locate(
+            self.steps.iter().map(|s| s.distance_m),
+            x_m,
+            &self.failure,
+            self.stationary,
+        )
     }
 }
 
@@ -547,7 +572,10 @@ impl<'a> RailTrajectory<'a> {
     }
 
     fn advance(&mut self) -> Result<(), String> {
-        let Some(loads) = self.loads()?.filter(|l| l.iter().any(|r| r.max_depth() > 0.0)) else {
+        let Some(loads) = self
+            .loads()?
+            .filter(|l| l.iter().any(|r| r.max_depth() > 0.0))
+        else {
             // No traffic or no wear: the rails stay as they are.
             self.stationary = true;
             return Ok(());
@@ -585,6 +613,9 @@ impl<'a> RailTrajectory<'a> {
             rail_state(&profiles[1], &self.initial[1])?,
         ];
         let passages = last.passages + step;
+        if std::env::var_os("RAILWEAR_TRACE").is_some() {
+            eprintln!("rail step {} to {passages:.0} passages", self.steps.len());
+        }
         self.steps.push(RailStep {
             passages,
             profiles,

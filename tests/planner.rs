@@ -1,0 +1,207 @@
+//! The planner end to end on a small scenario (two Manchester coaches on a line with one
+//! R 400 m curve, 6 days, 3 samples): identical bytes for any thread count and for merged
+//! shards, reprofiling bookkeeping, variance against input spread, bad input.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use railwear::planner::engine::{plan, plan_policies, PlanOptions};
+use railwear::planner::record::{PlanResult, SampleOutcome};
+use railwear::planner::{merge_results, Shard};
+use railwear::report::output::OutputDir;
+use railwear::report::planner_report::write_forecast;
+use railwear::scenario::Scenario;
+
+fn root(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
+}
+
+fn scenario() -> Scenario {
+    Scenario::load(&root("tests/data/planner/scenario.toml")).unwrap()
+}
+
+fn options(threads: usize, shard: Shard) -> PlanOptions {
+    PlanOptions {
+        samples: 3,
+        seed: 7,
+        threads: Some(threads),
+        shard,
+        max_minutes: None,
+        progress: false,
+    }
+}
+
+/// Every file of a written report, by name.
+fn report_bytes(result: &PlanResult, name: &str) -> BTreeMap<String, Vec<u8>> {
+    let dir = std::env::temp_dir().join(format!("railwear-planner-{}-{name}", std::process::id()));
+    let out = OutputDir::create(&dir, true).unwrap();
+    write_forecast(&out, result).unwrap();
+    let dir = out.commit().unwrap();
+    let mut files = BTreeMap::new();
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let e = e.unwrap();
+        files.insert(
+            e.file_name().to_string_lossy().into_owned(),
+            std::fs::read(e.path()).unwrap(),
+        );
+    }
+    std::fs::remove_dir_all(&dir).ok();
+    files
+}
+
+fn done(result: &PlanResult) -> Vec<&railwear::planner::record::SampleOutput> {
+    result
+        .records
+        .iter()
+        .filter_map(|r| match &r.outcome {
+            SampleOutcome::Done(o) => Some(o),
+            SampleOutcome::Failed(f) => panic!("sample {} failed: {f:?}", r.sample),
+        })
+        .collect()
+}
+
+/// 1 and 2 worker threads, and two shards merged, give the same bytes in every file; the
+/// wear did something (the leading wheels lose flange thickness).
+#[test]
+fn threads_and_shards_give_identical_reports() {
+    let s = scenario();
+    let one = plan(&s, &options(1, Shard::WHOLE)).unwrap();
+    let two = plan(&s, &options(2, Shard::WHOLE)).unwrap();
+    let a = report_bytes(&one, "one");
+    let b = report_bytes(&two, "two");
+    assert!(a.len() > 10, "files: {:?}", a.keys());
+    assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>());
+    for (name, bytes) in &a {
+        assert!(bytes == &b[name], "{name} differs between 1 and 2 threads");
+    }
+    let shards: Vec<PlanResult> = (1..=2)
+        .map(|k| plan(&s, &options(2, Shard { index: k, count: 2 })).unwrap())
+        .collect();
+    let merged = merge_results(shards).unwrap();
+    let m = report_bytes(&merged, "merged");
+    for (name, bytes) in &a {
+        if name == "summary.md" {
+            // The summary names the shard ("1/1" against "merged").
+            continue;
+        }
+        assert!(
+            bytes == &m[name],
+            "{name} differs between one run and merged shards"
+        );
+    }
+    // New S1002 has Sd 32.5 mm; after six days some wheel has lost flange thickness.
+    let outputs = done(&one);
+    let worst = outputs
+        .iter()
+        .flat_map(|o| o.wheel_measures.iter())
+        .map(|m| m.sd_m)
+        .fold(f64::INFINITY, f64::min);
+    assert!(worst < 32.4e-3, "worst Sd {worst}");
+}
+
+/// A preventive interval of 150 km: every vehicle is turned when its km since turning reach
+/// the interval. Bookkeeping checked against an independent recount from the turning rows:
+/// km since turning at each snapshot = odometer − odometer at the last visit before it; each
+/// cut is at least the base loss (2 mm) and the diameter after a visit is the one before
+/// minus the cut.
+#[test]
+fn a_reprofiling_event_resets_the_wheel_with_the_recorded_loss() {
+    let s = scenario();
+    let mut policy = s.fleet.reprofiling.clone();
+    policy.interval_m = Some(150_000.0);
+    let result = plan_policies(&s, &options(2, Shard::WHOLE), &[policy])
+        .unwrap()
+        .remove(0);
+    let mut visits = 0;
+    for out in done(&result) {
+        for v in 0..result.layout.vehicles.len() {
+            let turns: Vec<_> = out.turnings.iter().filter(|t| t.vehicle == v).collect();
+            visits += turns.len();
+            let mut diameter = result.layout.vehicles[v].initial_diameter_m;
+            for t in &turns {
+                assert!(
+                    t.diameter_loss_m >= 2e-3 - 1e-12,
+                    "cut {}",
+                    t.diameter_loss_m
+                );
+                assert!((t.diameter_after_m - (diameter - t.diameter_loss_m)).abs() < 1e-12);
+                assert_eq!(t.reason, "interval");
+                diameter = t.diameter_after_m;
+            }
+            for m in out.wheel_measures.iter().filter(|m| m.vehicle == v) {
+                let day = result.layout.snapshot_days[m.snapshot];
+                let last = turns
+                    .iter()
+                    .filter(|t| t.day <= day.floor())
+                    .map(|t| t.distance_m)
+                    .fold(0.0, f64::max);
+                let since = m.distance_m - last;
+                assert!(
+                    (m.distance_since_turning_m - since).abs() < 1e-6,
+                    "{} vs {since}",
+                    m.distance_since_turning_m
+                );
+                assert!(m.distance_since_turning_m < 150_000.0 + 1.0);
+            }
+        }
+    }
+    assert!(visits > 0, "the interval must trigger within six days");
+}
+
+/// Removing the friction and wear-coefficient spread (one friction state, log-sd 0) leaves
+/// only the operation's spread: the across-sample variance of the worst wheel's Sd at the
+/// horizon must shrink.
+#[test]
+fn variance_shrinks_when_the_input_spread_is_removed() {
+    let spread = scenario();
+    let mut fixed = scenario();
+    fixed.planner.wear_log_sd = 0.0;
+    fixed.planner.friction = vec![(0.3, 1.0)];
+    let variance = |s: &Scenario| {
+        let r = plan(s, &options(2, Shard::WHOLE)).unwrap();
+        let last = r.layout.snapshot_days.len() - 1;
+        let worst: Vec<f64> = done(&r)
+            .iter()
+            .map(|o| {
+                o.wheel_measures
+                    .iter()
+                    .filter(|m| m.snapshot == last)
+                    .map(|m| m.sd_m)
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .collect();
+        let mean = worst.iter().sum::<f64>() / worst.len() as f64;
+        worst.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (worst.len() - 1) as f64
+    };
+    let (with, without) = (variance(&spread), variance(&fixed));
+    assert!(
+        without < with,
+        "variance without spread {without} vs with {with}"
+    );
+}
+
+/// A bad `[planner]` value stops the scenario before any sample, naming file and key.
+#[test]
+fn an_invalid_planner_table_is_rejected_by_name() {
+    let dir = std::env::temp_dir().join(format!("railwear-planner-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(root("tests/data/planner/scenario.toml"))
+        .unwrap()
+        .replace("weights = [0.5, 0.5]", "weights = [0.5]")
+        .replace(
+            "\"network.toml\"",
+            &format!("{:?}", root("tests/data/planner/network.toml")),
+        )
+        .replace(
+            "\"fleet.toml\"",
+            &format!("{:?}", root("tests/data/planner/fleet.toml")),
+        );
+    let file = dir.join("bad.toml");
+    std::fs::write(&file, text).unwrap();
+    let err = Scenario::load(&file).unwrap_err().to_string();
+    assert!(
+        err.contains("bad.toml") && err.contains("planner.friction.weights"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
