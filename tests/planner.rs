@@ -53,8 +53,8 @@ fn done(result: &PlanResult) -> Vec<&railwear::planner::record::SampleOutput> {
     result
         .records
         .iter()
-        .filter_map(|r| match &r.outcome {
-            SampleOutcome::Done(o) => Some(o),
+        .map(|r| match &r.outcome {
+            SampleOutcome::Done(o) => o,
             SampleOutcome::Failed(f) => panic!("sample {} failed: {f:?}", r.sample),
         })
         .collect()

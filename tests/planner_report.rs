@@ -218,6 +218,7 @@ fn whole() -> PlanResult {
         cache: CacheStats {
             requests: 1000,
             computed: 250,
+            ..Default::default()
         },
         wall_seconds: 4321.987,
     }
@@ -353,6 +354,7 @@ fn shards(result: &PlanResult, n: u32) -> Vec<PlanResult> {
                 cache: CacheStats {
                     requests: result.cache.requests / u64::from(n),
                     computed: result.cache.computed / u64::from(n),
+                    ..Default::default()
                 },
                 wall_seconds: result.wall_seconds / f64::from(n),
             }
@@ -367,6 +369,7 @@ fn merged_shards_equal_the_whole_run_and_give_identical_bytes() {
     result.cache = CacheStats {
         requests: 900,
         computed: 300,
+        ..Default::default()
     };
     result.wall_seconds = 3.0;
     let dir = temp_dir("shards");

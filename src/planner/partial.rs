@@ -326,6 +326,15 @@ pub fn merge_results(parts: Vec<PlanResult>) -> Result<PlanResult, MergeError> {
     for part in parts {
         merged.cache.requests = merged.cache.requests.saturating_add(part.cache.requests);
         merged.cache.computed = merged.cache.computed.saturating_add(part.cache.computed);
+        merged.cache.worst_residual = merged.cache.worst_residual.max(part.cache.worst_residual);
+        merged.cache.reused_solves = merged
+            .cache
+            .reused_solves
+            .saturating_add(part.cache.reused_solves);
+        merged.cache.unworn_cells = merged
+            .cache
+            .unworn_cells
+            .saturating_add(part.cache.unworn_cells);
         merged.wall_seconds += part.wall_seconds;
         merged.records.extend(part.records);
     }
@@ -497,6 +506,7 @@ mod tests {
             cache: CacheStats {
                 requests: 10,
                 computed: 3,
+                ..Default::default()
             },
             wall_seconds: 1.5,
         }
