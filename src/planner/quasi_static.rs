@@ -41,6 +41,23 @@ pub struct CellLoads {
     pub positions: nalgebra::DVector<f64>,
 }
 
+impl CellLoads {
+    /// No wear on any wheel or rail (on their current nodes).
+    pub fn zero(wheels: &[Profile], rails: &Rails) -> Self {
+        CellLoads {
+            wheels: wheels
+                .iter()
+                .map(|w| WearLoad::zero(LoadBasis::PerMetreRun, w.len()))
+                .collect(),
+            rails: [
+                WearLoad::zero(LoadBasis::PerAxlePassage, rails.profiles[0].len()),
+                WearLoad::zero(LoadBasis::PerAxlePassage, rails.profiles[1].len()),
+            ],
+            positions: nalgebra::DVector::zeros(0),
+        }
+    }
+}
+
 /// One steady-curving situation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CurveCase {
@@ -135,17 +152,8 @@ impl<'a> QuasiStaticCore<'a> {
             WearGrid::new(&rails.profiles[0]),
             WearGrid::new(&rails.profiles[1]),
         ];
-        let mut out = CellLoads {
-            wheels: wheels
-                .iter()
-                .map(|w| WearLoad::zero(LoadBasis::PerMetreRun, w.len()))
-                .collect(),
-            rails: [
-                WearLoad::zero(LoadBasis::PerAxlePassage, rails.profiles[0].len()),
-                WearLoad::zero(LoadBasis::PerAxlePassage, rails.profiles[1].len()),
-            ],
-            positions: solution.positions.clone(),
-        };
+        let mut out = CellLoads::zero(wheels, rails);
+        out.positions = solution.positions.clone();
         let local = LocalPatchModel::Fastsim(wear_fastsim_options());
         for p in 0..axles {
             for side in Side::BOTH {

@@ -26,7 +26,7 @@ use crate::profile::measures::{radius_loss, rail_wear, wheel_measures};
 use crate::profile::Profile;
 use crate::vehicle::setup::Rails;
 use crate::wear::update::{update_profile, Smoothing, UpdateScratch};
-use crate::wear::{LoadBasis, StepStrategy, WearLoad};
+use crate::wear::{StepStrategy, WearLoad};
 
 /// Maintenance measures of a wheel state, m.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -144,17 +144,7 @@ fn cell_loads(
                 // (creepages ∝ 1/R), so the cell is taken as unworn and counted.
                 Err(_) if case.radius_m.abs() >= UNWORN_IF_UNSOLVED_RADIUS_M => {
                     *dropped += 1;
-                    let l = CellLoads {
-                        wheels: wheels
-                            .iter()
-                            .map(|w| WearLoad::zero(LoadBasis::PerMetreRun, w.len()))
-                            .collect(),
-                        rails: [
-                            WearLoad::zero(LoadBasis::PerAxlePassage, rails.profiles[0].len()),
-                            WearLoad::zero(LoadBasis::PerAxlePassage, rails.profiles[1].len()),
-                        ],
-                        positions: nalgebra::DVector::zeros(0),
-                    };
+                    let l = CellLoads::zero(wheels, rails);
                     *last_good = Some(l.clone());
                     Ok(l)
                 }

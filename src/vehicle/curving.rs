@@ -158,28 +158,16 @@ pub fn arc_track(
     Ok((TrackTable::new(&section, None)?, ARC_MARGIN_M - rear))
 }
 
-/// Solves the steady state of `model` on the curve.
+/// Solves the steady state of `model` on the curve: staged Newton from the centred
+/// vehicle, then, if that fails, Newton from the end of a time-domain run into the curve.
 pub fn steady_curving(
     model: &VehicleModel,
     contacts: &VehicleContacts,
     case: &CurvingCase,
     settings: &DynamicsSettings,
 ) -> Result<CurvingSolution, DynamicsError> {
-    DynamicsError::positive("curve radius |R| (m)", case.radius_m.abs())?;
-    DynamicsError::positive("speed (m/s)", case.speed_mps)?;
-    let mut settings = settings.clone();
-    settings.speed_mps = case.speed_mps;
-    let (track, station) = arc_track(model, case, 0.0)?;
-    let mut solver = Newton::new(model, contacts, &track, settings.clone(), station)?;
-    let start = DVector::zeros(solver.system.layout.positions);
-    let q = match solver.solve_staged(start) {
-        Ok(q) => q,
-        Err(_) => {
-            let settled = settle(model, contacts, case, &settings)?;
-            solver.solve(settled)?
-        }
-    };
-    solver.solution(case, q)
+    // No residual is below 0: only a converged solve is accepted.
+    steady_curving_within(model, contacts, case, settings, 0.0, true, None)
 }
 
 /// As [`steady_curving`], but when Newton stalls (non-smooth contact: a flange contact
