@@ -323,12 +323,19 @@ pub fn study(a: &StudyArgs) -> Result<(), CliError> {
         scenario.run.horizon_days
     );
     for f in &figures {
+        let life = if f.wheel_life_m.mean.is_finite() {
+            format!(
+                "{:.0} ({:.0}–{:.0})",
+                f.wheel_life_m.mean / 1e3,
+                f.wheel_life_m.p05 / 1e3,
+                f.wheel_life_m.p95 / 1e3
+            )
+        } else {
+            "– (no turning within the horizon)".to_string()
+        };
         text.push_str(&format!(
-            "| {} | {:.0} ({:.0}–{:.0}) | {:.1} | {:.2} | {:.1} ({:.1}–{:.1}) |\n",
+            "| {} | {life} | {:.1} | {:.2} | {:.1} ({:.1}–{:.1}) |\n",
             label(f.interval_m),
-            f.wheel_life_m.mean / 1e3,
-            f.wheel_life_m.p05 / 1e3,
-            f.wheel_life_m.p95 / 1e3,
             f.volume_per_1000km_m3 * 1e6,
             f.limit_before_interval,
             f.wheelsets_per_month.mean,
