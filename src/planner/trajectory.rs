@@ -19,6 +19,9 @@
 //! * **Rails**: both rails of the representative curve evolve together under the fleet's
 //!   initial wheels (seed 003 §7, the rails see the class mix of the traffic), one rail
 //!   trajectory per distinct curve.
+//! * **Tracing**: with the environment variable `RAILWEAR_TRACE` set, every step is logged
+//!   to stderr (distance, evaluations, reused solves) — to see where a long forecast spends
+//!   its time.
 
 use crate::planner::quasi_static::{CellLoads, CurveCase, QuasiStaticCore};
 use crate::planner::record::ProfileGrid;
