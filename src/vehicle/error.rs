@@ -86,7 +86,7 @@ pub enum DynamicsError {
     },
     #[error("the run diverged at {distance_m:.2} m: {reason}")]
     Diverged { distance_m: f64, reason: String },
-    #[error("contact at wheelset {wheelset} ({name}) at {distance_m:.2} m: {source}")]
+    #[error("contact at wheelset {wheelset} ({name}){}: {source}", where_on_track(*.distance_m))]
     Contact {
         distance_m: f64,
         wheelset: usize,
@@ -121,5 +121,15 @@ impl DynamicsError {
                 requirement: "must be positive and finite",
             })
         }
+    }
+}
+
+/// " at x m" for a contact error during a run; a table built before the run has no distance
+/// (NaN) and says so.
+fn where_on_track(distance_m: f64) -> String {
+    if distance_m.is_finite() {
+        format!(" at {distance_m:.2} m")
+    } else {
+        " while building its contact table".to_string()
     }
 }
