@@ -322,19 +322,12 @@ impl<'a> WheelTrajectory<'a> {
     /// Depths and measures of wheel `w` at reference distance `x_m` (interpolated), or the
     /// failure that keeps the trajectory from reaching it.
     pub fn at(&mut self, w: usize, x_m: f64) -> Result<(Vec<f64>, WheelState), String> {
-        self.extend_to(x_m);
+        let m = self.measures_at(w, x_m)?;
         let (i, f) = self.locate(x_m)?;
         let a = &self.steps[i];
-        let Some(b) = self.steps.get(i + 1) else {
-            return Ok((a.depths[w].clone(), a.measures[w]));
-        };
-        let depth = lerp_vec(&a.depths[w], &b.depths[w], f);
-        let (ma, mb) = (a.measures[w], b.measures[w]);
-        let m = WheelState {
-            sh_m: lerp(ma.sh_m, mb.sh_m, f),
-            sd_m: lerp(ma.sd_m, mb.sd_m, f),
-            qr_m: lerp(ma.qr_m, mb.qr_m, f),
-            radius_loss_m: lerp(ma.radius_loss_m, mb.radius_loss_m, f),
+        let depth = match self.steps.get(i + 1) {
+            None => a.depths[w].clone(),
+            Some(b) => lerp_vec(&a.depths[w], &b.depths[w], f),
         };
         Ok((depth, m))
     }
