@@ -389,3 +389,31 @@ fn profiles_that_never_touch_are_an_error() {
     )
     .is_err());
 }
+
+/// A march that runs out of solutions far out on the flange ends the table there (the
+/// flange of S1002 passes over the rail head well before ±150 mm), keeping every node a full
+/// build solves: the rows inside ±12 mm equal the untruncated table's, the untruncated
+/// build over the same span fails, and a failure nearer the centre than `keep_m` is
+/// still an error.
+#[test]
+fn a_table_ends_where_the_geometry_has_no_solution() {
+    let g = manchester();
+    let wide = ShiftRange {
+        from_m: -0.15,
+        to_m: 0.15,
+        step_m: 1e-4,
+    };
+    assert!(ContactTable::build(&g, &wide).is_err());
+    let truncated = ContactTable::build_truncated(&g, &wide, 0.005).unwrap();
+    let (min, max) = truncated.range();
+    assert!(min >= -0.15 && max <= 0.15 && (min > -0.15 || max < 0.15));
+    assert!(min <= -0.012 && max >= 0.012, "range {min} … {max}");
+    let inner = ContactTable::build(&g, &ShiftRange::default()).unwrap();
+    for row in inner.rows() {
+        let sampled = truncated.sample(row.shift).unwrap();
+        assert!((sampled.roll - row.roll).abs() < 1e-12);
+        assert!((sampled.delta_r - row.delta_r).abs() < 1e-12);
+    }
+    let beyond = min.abs().max(max.abs()) + 1e-3;
+    assert!(ContactTable::build_truncated(&g, &wide, beyond).is_err());
+}

@@ -154,32 +154,61 @@ pub struct ContactTable {
 
 impl ContactTable {
     /// Solves the geometry at every node of `range`, marching out from the node nearest
-    /// y = 0 so that each solve starts from its neighbour's roll.
+    /// y = 0 so that each solve starts from its neighbour's roll. Any failure is an error.
     pub fn build(geometry: &ContactGeometry, range: &ShiftRange) -> Result<Self, ContactError> {
+        Self::build_truncated(geometry, range, f64::INFINITY)
+    }
+
+    /// As [`ContactTable::build`], but a march that fails at a shift of magnitude at least
+    /// `keep_m` (m) ends the table there instead of failing: a worn flange can leave no
+    /// two-point equilibrium of the rigid wheelset far out on the flange. The table then
+    /// spans the nodes solved before that failure on each side (possibly asymmetric); a
+    /// failure closer to the centre than `keep_m` is still an error.
+    pub fn build_truncated(
+        geometry: &ContactGeometry,
+        range: &ShiftRange,
+        keep_m: f64,
+    ) -> Result<Self, ContactError> {
         let nodes = range.validate()?;
         let step = (range.to_m - range.from_m) / (nodes - 1) as f64;
         let shift = |i: usize| range.from_m + step * i as f64;
         let centre = ((-range.from_m / step).round().max(0.0) as usize).min(nodes - 1);
-        let mut rows: Vec<Option<WheelsetContact>> = vec![None; nodes];
         let first = geometry.solve(shift(centre), 0.0)?;
-        rows[centre] = Some(first);
-        let mut roll = first.roll;
-        for (i, row) in rows.iter_mut().enumerate().skip(centre + 1) {
-            let c = geometry.solve(shift(i), roll)?;
-            roll = c.roll;
-            *row = Some(c);
-        }
-        roll = first.roll;
-        for i in (0..centre).rev() {
-            let c = geometry.solve(shift(i), roll)?;
-            roll = c.roll;
-            rows[i] = Some(c);
+        let solve_outward = |indices: &mut dyn Iterator<Item = usize>| {
+            let mut solved = Vec::new();
+            let mut roll = first.roll;
+            for i in indices {
+                match geometry.solve(shift(i), roll) {
+                    Ok(c) => {
+                        roll = c.roll;
+                        solved.push(c);
+                    }
+                    Err(_) if shift(i).abs() >= keep_m => break,
+                    Err(e) => return Err(e),
+                }
+            }
+            Ok(solved)
+        };
+        let upper = solve_outward(&mut (centre + 1..nodes))?;
+        let lower = solve_outward(&mut (0..centre).rev())?;
+        let from = shift(centre - lower.len());
+        let mut rows = lower;
+        rows.reverse();
+        rows.push(first);
+        rows.extend(upper);
+        if rows.len() < 2 {
+            return Err(ContactError::OutOfRange {
+                what: "contact table nodes solved",
+                value: rows.len() as f64,
+                min: 2.0,
+                max: nodes as f64,
+            });
         }
         Ok(Self {
             key: ContactTableKey::new(geometry, range),
-            from: range.from_m,
+            from,
             step,
-            rows: rows.into_iter().flatten().collect(),
+            rows,
         })
     }
 

@@ -42,10 +42,15 @@ pub const MAX_TABLE_POINTS: usize = 5;
 pub const JUMP_ANGLE_RAD: f64 = 0.2;
 /// Smallest lateral relative curvature used for a Hertz patch (1/m); see the module docs.
 pub const MIN_LATERAL_CURVATURE_PER_M: f64 = 1.0;
-/// Shift ranges tried in turn (m): ±20 mm covers tread and flange contact up to the flange
-/// tip region of new and worn S1002-like wheels; narrower ranges are the fallback when the
-/// geometry has no solution that far out (e.g. wheel and rail no longer overlap).
-pub const TABLE_HALF_RANGES_M: [f64; 3] = [0.020, 0.016, 0.012];
+/// Half range of a table (m): ±20 mm covers tread and flange contact up to the flange tip
+/// region of new and worn S1002-like wheels.
+pub const TABLE_HALF_RANGE_M: f64 = 0.020;
+/// Shift (m) beyond which a table may end early where the rigid geometry has no solution
+/// (a worn flange leaves no two-point roll equilibrium far out): 5 mm, the nominal flangeway
+/// clearance of S1002 on UIC60 at 1435 mm gauge, (1435 − 1360 − 2 · 32.5) / 2 mm (EN 13715
+/// flange thickness, EN 13260 back-to-back). A run that leaves such a table is reported as
+/// flange climb; a failure nearer the centre is an error.
+pub const TABLE_KEEP_HALF_RANGE_M: f64 = 0.005;
 /// Largest rigid separation of a listed contact point (m): 1 mm, several times the elastic
 /// approach of the heaviest flange contacts (≈ 0.2–0.3 mm at 150–200 kN on the flange's small
 /// radii), so that a point is still listed, with its true separation, while it can carry
@@ -167,22 +172,13 @@ impl WheelRailTable {
             ..GeometryOptions::default()
         };
         let geometry = ContactGeometry::new(wheels, rails, params, 0.0, options)?;
-        let mut last_error = None;
-        for half in TABLE_HALF_RANGES_M {
-            let range = ShiftRange {
-                from_m: -half,
-                to_m: half,
-                step_m: TABLE_STEP_M,
-            };
-            match ContactTable::build(&geometry, &range) {
-                Ok(table) => return Self::from_table(&geometry, &table, material),
-                Err(e) => last_error = Some(e),
-            }
-        }
-        Err(last_error.unwrap_or(ContactError::NoConvergence {
-            what: "contact table",
-            iterations: 0,
-        }))
+        let range = ShiftRange {
+            from_m: -TABLE_HALF_RANGE_M,
+            to_m: TABLE_HALF_RANGE_M,
+            step_m: TABLE_STEP_M,
+        };
+        let table = ContactTable::build_truncated(&geometry, &range, TABLE_KEEP_HALF_RANGE_M)?;
+        Self::from_table(&geometry, &table, material)
     }
 
     fn from_table(
