@@ -296,19 +296,13 @@ fn straight_perfect_track_keeps_the_wheelsets_centred() {
 /// Left and right curves mirror each other: displacements outwards, attack angles and the
 /// outer/inner wheels' forces swap sides. Both solves converge to 1e-8 of the weight, so
 /// they agree to ~1e-6 relative; tolerance 1e-4 mm, 1e-6 rad and 0.5 N.
-#[test]
-fn left_and_right_curves_mirror() {
-    let (model, contacts) = manchester();
-    let settings = DynamicsSettings::new(40.0, 0.3);
+fn assert_mirrored(model: &VehicleModel, contacts: &VehicleContacts, case: CurvingCase) {
+    let settings = DynamicsSettings::new(case.speed_mps, 0.3);
     let solve = |radius_m: f64| {
-        let case = CurvingCase {
-            radius_m,
-            cant_m: 0.1,
-            speed_mps: 40.0,
-        };
-        steady_curving(&model, &contacts, &case, &settings).unwrap()
+        let case = CurvingCase { radius_m, ..case };
+        steady_curving(model, contacts, &case, &settings).unwrap()
     };
-    let (left, right) = (solve(600.0), solve(-600.0));
+    let (left, right) = (solve(case.radius_m), solve(-case.radius_m));
     for (a, b) in left.wheelsets.iter().zip(&right.wheelsets) {
         assert!(
             (a.lateral_mm - b.lateral_mm).abs() < 1e-4,
@@ -326,6 +320,40 @@ fn left_and_right_curves_mirror() {
         }
     }
     assert!((left.carbody_lateral_acc_mps2 - right.carbody_lateral_acc_mps2).abs() < 1e-6);
+}
+
+#[test]
+fn left_and_right_curves_mirror() {
+    let (model, contacts) = manchester();
+    let case = CurvingCase {
+        radius_m: 600.0,
+        cant_m: 0.1,
+        speed_mps: 40.0,
+    };
+    assert_mirrored(&model, &contacts, case);
+}
+
+/// The same for the five-module Sirio tram with independently rotating wheels on the tight
+/// curves of Florence (R 45 m and R 25 m, 14 km/h): both hands reach the equilibrium
+/// (one hand used to stall in Newton and fall back on the time-domain settling run).
+#[test]
+fn tram_curves_mirror_on_tight_radii() {
+    let model = VehicleModel::load(&crate_path("fleets/vehicles/sirio.toml")).unwrap();
+    let contacts = vehicle_contacts(
+        &model,
+        &Rails::standard(),
+        Default::default(),
+        &mut TableCache::new(),
+    )
+    .unwrap();
+    for radius_m in [45.0, 25.0] {
+        let case = CurvingCase {
+            radius_m,
+            cant_m: 0.0,
+            speed_mps: 14.0 / 3.6,
+        };
+        assert_mirrored(&model, &contacts, case);
+    }
 }
 
 /// Hunting of the Manchester vehicle (S1002 on UIC60 1:40, μ 0.3, Polach). The critical

@@ -18,11 +18,14 @@
 //!   so that the solution stays on the physical (rising) branch of the flange.
 //! * Newton starts in two stages: the bodies with the wheelsets held centred (stiff
 //!   articulations of long vehicles and the chord offsets settle in a few iterations), then
-//!   everything. If it does not converge — the equilibrium of a wheel can sit on the steep
-//!   step of the contact forces at the centred two-point contact of S1002 on UIC60
-//!   (independently rotating wheels, whose lateral position only the contact angles fix,
-//!   are prone to it) — the vehicle is run in the time domain into the curve through a
-//!   transition until it settles, and Newton restarts from there.
+//!   everything; if the second fails, the wheelset yaws are solved with their lateral
+//!   positions still held before everything is freed again. If that fails (on a tight curve the centred vehicle can unload a wheel or sit too far from the
+//!   flange contact), the curve of half the curvature and cant is solved first and its
+//!   equilibrium is the start (continuation, up to three halvings). If Newton still does not
+//!   converge — the equilibrium of a wheel can sit on the steep step of the contact forces
+//!   at the centred two-point contact of S1002 on UIC60 — the vehicle is run in the time
+//!   domain into the curve through a transition until it settles, and Newton restarts from
+//!   there.
 //!
 //! Signs of the outputs: lateral displacement, attack angle and Y are positive towards the
 //! **outside of the curve** (the attack angle: the wheelset's front turned outwards).
@@ -58,6 +61,10 @@ const ARC_MARGIN_M: f64 = 10.0;
 /// the transition into it (m).
 const SETTLING_DISTANCE_M: f64 = 200.0;
 const SETTLING_TRANSITION_M: f64 = 100.0;
+/// Halvings of the curvature tried for a continuation start before the settling run: three
+/// (down to an eighth of the curvature, where the centred vehicle is close to equilibrium
+/// on every bundled curve).
+const CONTINUATION_HALVINGS: usize = 3;
 
 /// A circular curve at a speed.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -173,8 +180,8 @@ pub fn steady_curving(
 /// As [`steady_curving`], but when Newton stalls (non-smooth contact: a flange contact
 /// switching on and off between iterates) the best iterate is accepted if its residual is
 /// below `accept` (largest generalised-force imbalance over the vehicle weight); without
-/// `allow_settling` the time-domain settling run that [`steady_curving`] falls back on is
-/// skipped; `start` (positions of a nearby equilibrium) replaces the staged start from the
+/// `allow_settling` the time-domain settling run that [`steady_curving`] falls back on last
+/// is skipped (the continuation start is still tried); `start` (positions of a nearby equilibrium) replaces the staged start from the
 /// centred vehicle. The solution's `residual` is the one reached.
 pub fn steady_curving_within(
     model: &VehicleModel,
@@ -200,12 +207,19 @@ pub fn steady_curving_within(
     let strict = match first {
         Ok(q) => Ok(q),
         // A stalled Newton close enough: accept it without the (costly) settling run.
-        Err(e) if !allow_settling || solver.best.as_ref().is_some_and(|(b, _)| *b < accept) => {
-            Err(e)
-        }
-        Err(_) => {
-            let settled = settle(model, contacts, case, &settings)?;
-            solver.solve(settled)
+        Err(e) if solver.best.as_ref().is_some_and(|(b, _)| *b < accept) => Err(e),
+        Err(e) => {
+            let halvings = CONTINUATION_HALVINGS;
+            match continuation_start(model, contacts, case, &settings, halvings)
+                .map(|q| solver.solve(q))
+            {
+                Some(Ok(q)) => Ok(q),
+                _ if !allow_settling => Err(e),
+                _ => {
+                    let settled = settle(model, contacts, case, &settings)?;
+                    solver.solve(settled)
+                }
+            }
         }
     };
     let (q, norm) = match strict {
@@ -218,6 +232,37 @@ pub fn steady_curving_within(
     let mut solution = solver.solution(case, q)?;
     solution.residual = norm;
     Ok(solution)
+}
+
+/// The equilibrium on a curve of half the curvature and cant (recursively, up to `halvings`
+/// times), solved from the centred vehicle: a start for Newton when the centred vehicle on
+/// the full curve is too far from it (on a tight curve the centred wheelsets of an
+/// articulated tram can leave a wheel unloaded, or the flange step is too far away for the
+/// step limit). Positions are relative to each body's own track frame, so the solution of
+/// the gentler curve is geometrically compatible with the tighter one.
+fn continuation_start(
+    model: &VehicleModel,
+    contacts: &VehicleContacts,
+    case: &CurvingCase,
+    settings: &DynamicsSettings,
+    halvings: usize,
+) -> Option<DVector<f64>> {
+    if halvings == 0 {
+        return None;
+    }
+    let gentler = CurvingCase {
+        radius_m: 2.0 * case.radius_m,
+        cant_m: 0.5 * case.cant_m,
+        ..*case
+    };
+    let (track, station) = arc_track(model, &gentler, 0.0).ok()?;
+    let mut solver = Newton::new(model, contacts, &track, settings.clone(), station).ok()?;
+    let n = solver.system.layout.positions;
+    if let Ok(q) = solver.solve_staged(DVector::zeros(n)) {
+        return Some(q);
+    }
+    let start = continuation_start(model, contacts, &gentler, settings, halvings - 1)?;
+    solver.solve(start).ok()
 }
 
 /// Runs the vehicle into the curve through a transition (curvature and cant ramped over
@@ -352,24 +397,45 @@ impl<'a> Newton<'a> {
     /// Bodies first, then everything: with the wheelsets held centred the suspension's
     /// equilibrium is nearly linear (stiff joints and the chord offsets of long bodies settle
     /// in a few iterations), and the full solve then starts from a geometrically compatible
-    /// vehicle.
+    /// vehicle. If that full solve fails, a middle stage frees the wheelset yaws with their
+    /// lateral positions still held: they yaw into their bogies against the primary yaw
+    /// stiffness (a moment of 10⁵ N·m on a tight curve). (Freed together, the flat lateral
+    /// direction of independently rotating wheels asks for steps of centimetres that the
+    /// wheelset step limit cuts to a sliver of the yaw correction, and Newton stalls.) The
+    /// middle stage is the fallback, not the rule: where both paths converge they can reach
+    /// different equilibria of a wheel at a tread contact jump, and the direct path is the
+    /// one that follows the wheelsets out from the centre.
     fn solve_staged(&mut self, q: DVector<f64>) -> Result<DVector<f64>, DynamicsError> {
+        let bodies = self.solve_with_wheelsets_held(q, false);
+        let direct = self.solve(bodies.clone());
+        if direct.is_ok() {
+            return direct;
+        }
+        let best_full = self.best.take();
+        let yawed = self.solve_with_wheelsets_held(bodies, true);
+        self.best = best_full;
+        self.solve(yawed)
+    }
+
+    /// Solves with every wheelset's lateral position (and, unless `free_yaw`, its yaw) and
+    /// any rail mass held; returns the solution, or `q` if that solve fails.
+    fn solve_with_wheelsets_held(&mut self, q: DVector<f64>, free_yaw: bool) -> DVector<f64> {
         let model = self.system.model;
         for w in &model.wheelsets {
             let i = self.system.layout.body_start[w.body];
             self.frozen[i] = true;
-            self.frozen[i + 1] = true;
+            self.frozen[i + 1] = !free_yaw;
         }
         if let Some(start) = self.system.layout.rail_start {
             for k in start..start + 2 * model.wheelsets.len() {
                 self.frozen[k] = true;
             }
         }
-        let bodies = self.solve(q.clone());
+        let solved = self.solve(q.clone()).unwrap_or(q);
         self.frozen.iter_mut().for_each(|f| *f = false);
-        // Residuals with frozen wheelsets are not the vehicle's: forget their best.
+        // Residuals with frozen degrees of freedom are not the vehicle's: forget their best.
         self.best = None;
-        self.solve(bodies.unwrap_or(q))
+        solved
     }
 
     fn norm(&self, r: &DVector<f64>) -> f64 {
