@@ -14,7 +14,7 @@ use crate::contact::Side;
 use crate::operation::LeadingEnd;
 use crate::profile::Profile;
 use crate::simulate::{wear_fastsim_options, LocalPatchModel, PatchWear};
-use crate::vehicle::curving::{steady_curving_within, CurvingCase};
+use crate::vehicle::curving::{steady_curving_within, CurvingCase, WarmStart};
 use crate::vehicle::setup::{vehicle_contacts, Rails, TableCache};
 use crate::vehicle::{DynamicsSettings, VehicleModel};
 use crate::wear::accumulate::{PlacedPatch, RunAccumulator};
@@ -37,8 +37,9 @@ pub struct CellLoads {
     pub wheels: Vec<WearLoad>,
     /// Left and right of travel: mean depth per axle passage on the rail's nodes.
     pub rails: [WearLoad; 2],
-    /// The equilibrium positions (a warm start for the next state of the same cell).
-    pub positions: nalgebra::DVector<f64>,
+    /// The equilibrium (a warm start for the next state of the same cell); `None` for a
+    /// cell taken as unworn.
+    pub warm: Option<WarmStart>,
 }
 
 impl CellLoads {
@@ -53,7 +54,7 @@ impl CellLoads {
                 WearLoad::zero(LoadBasis::PerAxlePassage, rails.profiles[0].len()),
                 WearLoad::zero(LoadBasis::PerAxlePassage, rails.profiles[1].len()),
             ],
-            positions: nalgebra::DVector::zeros(0),
+            warm: None,
         }
     }
 }
@@ -111,7 +112,7 @@ impl<'a> QuasiStaticCore<'a> {
         rails: &Rails,
         case: &CurveCase,
         allow_settling: bool,
-        start: Option<&nalgebra::DVector<f64>>,
+        start: Option<&WarmStart>,
     ) -> Result<CellLoads, EvolutionError> {
         let axles = self.model.wheelsets.len();
         if wheels.len() != 2 * axles {
@@ -153,7 +154,7 @@ impl<'a> QuasiStaticCore<'a> {
             WearGrid::new(&rails.profiles[1]),
         ];
         let mut out = CellLoads::zero(wheels, rails);
-        out.positions = solution.positions.clone();
+        out.warm = Some(solution.warm_start());
         let local = LocalPatchModel::Fastsim(wear_fastsim_options());
         for p in 0..axles {
             for side in Side::BOTH {

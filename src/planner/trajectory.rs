@@ -110,7 +110,7 @@ fn cell_loads(
     dropped: &mut u64,
 ) -> Result<CellLoads, String> {
     let describe = |e: crate::wear::EvolutionError| format!("{e} (curve R {:.0} m)", case.radius_m);
-    let start = last_good.as_ref().map(|l| l.positions.clone());
+    let start = last_good.as_ref().and_then(|l| l.warm.clone());
     match core.loads(wheels, rails, case, false, start.as_ref()) {
         Ok(l) => {
             *last_good = Some(l.clone());
@@ -304,13 +304,28 @@ impl<'a> WheelTrajectory<'a> {
             next.profiles.push(profile);
         }
         if std::env::var_os("RAILWEAR_TRACE").is_some() {
+            for (w, load) in loads.iter().enumerate() {
+                trace_wheel_load(w, load, &last.profiles[w], step_m);
+            }
             eprintln!(
-                "wheel step {} to {:.0} km ({} cells, {} evaluations, {} reused)",
+                "wheel step {} to {:.0} km ({} cells, {} evaluations, {} reused); \
+                 worst wheel Sd {:.2} mm, Sh {:.2} mm, qR {:.2} mm",
                 self.steps.len(),
                 next.distance_m / 1e3,
                 self.cells.len(),
                 self.evaluations,
-                self.reused
+                self.reused,
+                next.measures
+                    .iter()
+                    .map(|m| m.sd_m)
+                    .fold(f64::INFINITY, f64::min)
+                    * 1e3,
+                next.measures.iter().map(|m| m.sh_m).fold(0.0, f64::max) * 1e3,
+                next.measures
+                    .iter()
+                    .map(|m| m.qr_m)
+                    .fold(f64::INFINITY, f64::min)
+                    * 1e3,
             );
         }
         self.steps.push(next);
@@ -388,6 +403,21 @@ fn locate(
         return Ok((i, 0.0));
     }
     Ok((i, (x - d[i]) / (d[i + 1] - d[i])))
+}
+
+/// `RAILWEAR_TRACE`: where a wheel's load of a step is deepest and its worn area.
+fn trace_wheel_load(w: usize, load: &WearLoad, profile: &Profile, step_m: f64) {
+    let (node, depth) =
+        load.depth
+            .iter()
+            .enumerate()
+            .fold((0, 0.0), |a, (i, &d)| if d > a.1 { (i, d) } else { a });
+    eprintln!(
+        "  wheel {} deepest {:.3} mm at y {:.1} mm over the step",
+        w + 1,
+        depth * step_m * 1e3,
+        profile.points()[node].x * 1e3
+    );
 }
 
 fn lerp(a: f64, b: f64, f: f64) -> f64 {

@@ -130,6 +130,10 @@ pub struct CurvingSolution {
     pub iterations: usize,
     #[serde(skip)]
     pub residual: f64,
+    /// Newton's (Broyden-updated) Jacobian at the solution: with `positions`, a warm start
+    /// for a nearby state ([`WarmStart`]).
+    #[serde(skip)]
+    pub jacobian: Option<DMatrix<f64>>,
     /// Σ over every body of m·(V²κ cos β − g sin β): the in-plane force the wheels must
     /// provide (N, towards the curve centre); and Σ of the wheels' lateral forces on the
     /// vehicle (N). Equal at equilibrium.
@@ -141,6 +145,27 @@ pub struct CurvingSolution {
     /// (not part of the `curving --json` output, whose per-wheel patches carry the same).
     #[serde(skip)]
     pub contacts: Vec<crate::vehicle::record::ContactRecord>,
+}
+
+/// The equilibrium of a nearby state (the same vehicle with slightly different profiles):
+/// Newton starts from its positions with its Jacobian, which saves the forward-difference
+/// Jacobian (one residual evaluation per degree of freedom, ≈ 36 for a six-axle tram) on
+/// solves that converge from it; a stale Jacobian that no longer points downhill is rebuilt
+/// as usual.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WarmStart {
+    pub positions: DVector<f64>,
+    pub jacobian: Option<DMatrix<f64>>,
+}
+
+impl CurvingSolution {
+    /// This solution as a warm start for a nearby state.
+    pub fn warm_start(&self) -> WarmStart {
+        WarmStart {
+            positions: self.positions.clone(),
+            jacobian: self.jacobian.clone(),
+        }
+    }
 }
 
 /// A circular track for the vehicle, and the reference station that centres it.
@@ -190,7 +215,7 @@ pub fn steady_curving_within(
     settings: &DynamicsSettings,
     accept: f64,
     allow_settling: bool,
-    start: Option<&DVector<f64>>,
+    start: Option<&WarmStart>,
 ) -> Result<CurvingSolution, DynamicsError> {
     DynamicsError::positive("curve radius |R| (m)", case.radius_m.abs())?;
     DynamicsError::positive("speed (m/s)", case.speed_mps)?;
@@ -201,7 +226,10 @@ pub fn steady_curving_within(
     let n = solver.system.layout.positions;
     let first = match start {
         // A warm start (the equilibrium of a nearby state): the full solve directly.
-        Some(q) if q.len() == n => solver.solve(q.clone()),
+        Some(warm) if warm.positions.len() == n => {
+            solver.initial_jacobian = warm.jacobian.clone().filter(|j| j.nrows() == n);
+            solver.solve(warm.positions.clone())
+        }
         _ => solver.solve_staged(DVector::zeros(n)),
     };
     let strict = match first {
@@ -230,6 +258,7 @@ pub fn steady_curving_within(
         },
     };
     let mut solution = solver.solution(case, q)?;
+    solution.jacobian = solver.last_jacobian.take();
     solution.residual = norm;
     Ok(solution)
 }
@@ -337,6 +366,10 @@ struct Newton<'a> {
     pub residual_norm: f64,
     /// The positions with the smallest residual seen, and that residual.
     best: Option<(f64, DVector<f64>)>,
+    /// A Jacobian to start the next solve with instead of building one (taken by it).
+    initial_jacobian: Option<DMatrix<f64>>,
+    /// The Jacobian of the last solve that converged.
+    last_jacobian: Option<DMatrix<f64>>,
 }
 
 impl<'a> Newton<'a> {
@@ -374,6 +407,8 @@ impl<'a> Newton<'a> {
             iterations: 0,
             residual_norm: f64::INFINITY,
             best: None,
+            initial_jacobian: None,
+            last_jacobian: None,
         })
     }
 
@@ -448,7 +483,9 @@ impl<'a> Newton<'a> {
         let mut trial_r = DVector::zeros(n);
         self.residual(&q, &mut r)?;
         let mut norm = self.norm(&r);
-        let mut jacobian = DMatrix::zeros(n, n);
+        let given = self.initial_jacobian.take();
+        let has_given = given.is_some();
+        let mut jacobian = given.unwrap_or_else(|| DMatrix::zeros(n, n));
         let mut fresh = false;
         for iteration in 0..MAX_NEWTON_ITERATIONS {
             self.iterations = iteration;
@@ -457,9 +494,10 @@ impl<'a> Newton<'a> {
                 self.best = Some((norm, q.clone()));
             }
             if norm < RESIDUAL_TOLERANCE {
+                self.last_jacobian = Some(jacobian);
                 return Ok(q);
             }
-            if iteration % JACOBIAN_REBUILD_EVERY == 0 {
+            if iteration % JACOBIAN_REBUILD_EVERY == 0 && !(iteration == 0 && has_given) {
                 self.jacobian(&q, &r, &mut jacobian)?;
                 fresh = true;
             }
@@ -497,6 +535,7 @@ impl<'a> Newton<'a> {
         }
         self.residual_norm = norm;
         if norm < RESIDUAL_TOLERANCE {
+            self.last_jacobian = Some(jacobian);
             return Ok(q);
         }
         Err(DynamicsError::NoEquilibrium {
@@ -685,6 +724,7 @@ impl<'a> Newton<'a> {
             residual: self.residual_norm,
             body_centripetal_n: body_centripetal,
             wheel_lateral_n: wheel_lateral,
+            jacobian: None,
         })
     }
 }

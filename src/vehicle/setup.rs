@@ -77,24 +77,82 @@ impl TableCache {
         params: GeometryParams,
         material: Material,
     ) -> Result<Arc<WheelRailTable>, crate::contact::ContactError> {
+        let request = TableRequest {
+            wheels,
+            rails,
+            params,
+        };
+        self.tables_for(&[request], material)
+            .pop()
+            .expect("one result per request")
+    }
+
+    /// The tables of several requests, in order: those not yet cached are built in
+    /// parallel (rayon; each table is a pure function of its inputs, so the result does not
+    /// depend on the thread count), each distinct key once.
+    pub fn tables_for(
+        &mut self,
+        requests: &[TableRequest],
+        material: Material,
+    ) -> Vec<Result<Arc<WheelRailTable>, crate::contact::ContactError>> {
+        use rayon::prelude::*;
+        let keys: Vec<TableKey> = requests.iter().map(|r| r.key(material)).collect();
+        let mut missing: Vec<usize> = Vec::new();
+        for (i, key) in keys.iter().enumerate() {
+            let seen = missing.iter().any(|&j| keys[j] == *key);
+            if !self.tables.contains_key(key) && !seen {
+                missing.push(i);
+            }
+        }
+        let built: Vec<_> = missing
+            .par_iter()
+            .map(|&i| {
+                let r = &requests[i];
+                WheelRailTable::build(r.wheels, r.rails, r.params, material).map(Arc::new)
+            })
+            .collect();
+        let mut failed = HashMap::new();
+        for (&i, table) in missing.iter().zip(built) {
+            match table {
+                Ok(t) => {
+                    self.tables.insert(keys[i], t);
+                }
+                Err(e) => {
+                    failed.insert(keys[i], e);
+                }
+            }
+        }
+        keys.iter()
+            .map(|key| match self.tables.get(key) {
+                Some(t) => Ok(Arc::clone(t)),
+                None => Err(failed[key].clone()),
+            })
+            .collect()
+    }
+}
+
+/// The inputs of one contact table.
+#[derive(Debug, Clone, Copy)]
+pub struct TableRequest<'a> {
+    pub wheels: [&'a Profile; 2],
+    pub rails: [&'a Profile; 2],
+    pub params: GeometryParams,
+}
+
+impl TableRequest<'_> {
+    fn key(&self, material: Material) -> TableKey {
         let nano = |v: f64| (v * 1e9).round() as i64;
-        let key = TableKey {
-            wheels: wheels.map(ProfileId::of),
-            rails: rails.map(ProfileId::of),
-            gauge_nm: nano(params.gauge_m),
-            flange_back_nm: nano(params.flange_back_m),
-            radius_nm: nano(params.nominal_radius_m),
+        TableKey {
+            wheels: self.wheels.map(ProfileId::of),
+            rails: self.rails.map(ProfileId::of),
+            gauge_nm: nano(self.params.gauge_m),
+            flange_back_nm: nano(self.params.flange_back_m),
+            radius_nm: nano(self.params.nominal_radius_m),
             material_bits: [
                 material.shear_modulus_pa.to_bits(),
                 material.poisson.to_bits(),
             ],
-        };
-        if let Some(t) = self.tables.get(&key) {
-            return Ok(Arc::clone(t));
         }
-        let table = Arc::new(WheelRailTable::build(wheels, rails, params, material)?);
-        self.tables.insert(key, Arc::clone(&table));
-        Ok(table)
     }
 }
 
@@ -105,26 +163,34 @@ pub fn vehicle_contacts(
     material: Material,
     cache: &mut TableCache,
 ) -> Result<VehicleContacts, DynamicsError> {
-    let mut tables = Vec::with_capacity(model.wheelsets.len());
-    for (w, ws) in model.wheelsets.iter().enumerate() {
-        let params = GeometryParams {
-            gauge_m: rails.gauge_m,
-            gauge_depth_m: GAUGE_DEPTH_M,
-            flange_back_m: ws.flange_back_m,
-            nominal_radius_m: ws.nominal_radius_m,
-            rail_inclination: rails.inclination,
-        };
-        let wheels = [&ws.profiles[0], &ws.profiles[1]];
-        let rail_refs = [&rails.profiles[0], &rails.profiles[1]];
-        let table = cache
-            .table(wheels, rail_refs, params, material)
-            .map_err(|source| DynamicsError::Contact {
+    let rail_refs = [&rails.profiles[0], &rails.profiles[1]];
+    let requests: Vec<TableRequest> = model
+        .wheelsets
+        .iter()
+        .map(|ws| TableRequest {
+            wheels: [&ws.profiles[0], &ws.profiles[1]],
+            rails: rail_refs,
+            params: GeometryParams {
+                gauge_m: rails.gauge_m,
+                gauge_depth_m: GAUGE_DEPTH_M,
+                flange_back_m: ws.flange_back_m,
+                nominal_radius_m: ws.nominal_radius_m,
+                rail_inclination: rails.inclination,
+            },
+        })
+        .collect();
+    let tables = cache
+        .tables_for(&requests, material)
+        .into_iter()
+        .enumerate()
+        .map(|(w, table)| {
+            table.map_err(|source| DynamicsError::Contact {
                 distance_m: f64::NAN,
                 wheelset: w,
-                name: model.bodies[ws.body].name.clone(),
+                name: model.bodies[model.wheelsets[w].body].name.clone(),
                 source,
-            })?;
-        tables.push(table);
-    }
+            })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
     Ok(VehicleContacts { tables })
 }
