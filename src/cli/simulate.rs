@@ -44,7 +44,15 @@ pub fn run(a: &SimulateArgs) -> Result<(), CliError> {
     });
     let out = OutputDir::create(&target, a.overwrite)?;
     let started = std::time::Instant::now();
-    let (result, log) = case.simulate()?;
+    let bar = indicatif::ProgressBar::new_spinner().with_style(
+        indicatif::ProgressStyle::with_template("{spinner} [{elapsed_precise}] {msg}")
+            .expect("a valid progress template"),
+    );
+    bar.set_message("first wear-load evaluation");
+    bar.enable_steady_tick(std::time::Duration::from_millis(200));
+    let outcome = case.simulate_with_progress(Some(bar.clone()));
+    bar.finish_and_clear();
+    let (result, log) = outcome?;
     let seconds = started.elapsed().as_secs_f64();
     match &result {
         SimulationResult::Wheel(snaps) => write_wheel(&out, "wheel", snaps)?,

@@ -242,7 +242,16 @@ impl PreparedCase {
 
     /// Runs the case.
     pub fn simulate(&self) -> Result<(SimulationResult, Vec<ProviderCall>), SimulateError> {
+        self.simulate_with_progress(None)
+    }
+
+    /// Runs the case, reporting each wear-load evaluation on `progress`.
+    pub fn simulate_with_progress(
+        &self,
+        progress: Option<indicatif::ProgressBar>,
+    ) -> Result<(SimulationResult, Vec<ProviderCall>), SimulateError> {
         let mut provider = self.provider();
+        provider.progress = progress;
         let rail = &self.rails.profiles[self.tracked.index()];
         let run = &self.spec.run;
         let result = match run.mode {

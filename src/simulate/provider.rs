@@ -71,6 +71,9 @@ pub struct DynamicsWearProvider<'a> {
     pub rtol: f64,
     pub cache: TableCache,
     pub log: Vec<ProviderCall>,
+    /// Ticked after every call with the evaluation count and its time (long cases run for
+    /// many minutes; `railwear simulate` shows a spinner).
+    pub progress: Option<indicatif::ProgressBar>,
     patch: PatchWear,
 }
 
@@ -155,6 +158,7 @@ impl<'a> DynamicsWearProvider<'a> {
             rtol: 1e-4,
             cache: TableCache::new(),
             log: Vec::new(),
+            progress: None,
             patch: PatchWear::new(),
         }
     }
@@ -258,6 +262,15 @@ impl WearLoadProvider for DynamicsWearProvider<'_> {
             contact_records: records,
             seconds: started.elapsed().as_secs_f64(),
         });
+        if let Some(bar) = &self.progress {
+            bar.set_message(format!(
+                "wear-load evaluation {} ({} dynamics runs, {:.1} s)",
+                self.log.len(),
+                self.friction.len(),
+                started.elapsed().as_secs_f64()
+            ));
+            bar.tick();
+        }
         Ok(loads)
     }
 }
