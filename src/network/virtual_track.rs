@@ -142,6 +142,28 @@ pub struct VirtualTrack {
     pub ks_curvature: f64,
     /// Largest difference of the km-weighted CDFs of cant deficiency, 0..1.
     pub ks_cant_deficiency: f64,
+    /// Curvature bin edges, 1/m (the first is the straight limit), and cant bin edges, m.
+    curvature_edges: Vec<f64>,
+    cant_edges: Vec<f64>,
+    /// Combined bin index (curvature bin × cant bins + cant bin) of each class.
+    class_bins: Vec<usize>,
+}
+
+impl VirtualTrack {
+    /// Index of the class a piece of track with curvature magnitude `curvature_per_m` (1/m)
+    /// and outer-rail raise `cant_m` (m) falls into — by the same bins the classes were
+    /// built with — or `None` if that bin holds no class (no traffic of the network fell
+    /// into it).
+    pub fn class_of(&self, curvature_per_m: f64, cant_m: f64) -> Option<usize> {
+        let bin = bin_of_curvature(curvature_per_m.abs(), &self.curvature_edges);
+        let cant_bin = if bin == 0 {
+            0
+        } else {
+            cant_bin_of(cant_m, &self.cant_edges)
+        };
+        let index = bin * (self.cant_edges.len() + 1) + cant_bin;
+        self.class_bins.iter().position(|&b| b == index)
+    }
 }
 
 /// One weighted sample of the network.
@@ -176,7 +198,7 @@ pub fn virtual_track(
     for s in &samples {
         // Straight track is one class whatever the cant (cant on straight track is the end
         // of a transition ramp, not a property of the class).
-        let bin = bin_of(s, &edges);
+        let bin = bin_of_curvature(s.curvature, &edges);
         let cant_bin = if bin == 0 {
             0
         } else {
@@ -186,8 +208,10 @@ pub fn virtual_track(
         bins[index].add(s);
     }
     let mut classes = Vec::new();
+    let mut class_bins = Vec::new();
     for (index, sums) in bins.iter().enumerate() {
         if sums.weight > 0.0 {
+            class_bins.push(index);
             classes.push(sums.class(
                 index / cant_bins,
                 index % cant_bins,
@@ -205,6 +229,9 @@ pub fn virtual_track(
         comparisons,
         ks_curvature,
         ks_cant_deficiency,
+        curvature_edges: edges,
+        cant_edges,
+        class_bins,
     })
 }
 
@@ -305,9 +332,10 @@ fn cant_edges(options: &VirtualTrackOptions) -> Result<Vec<f64>, VirtualTrackErr
     Ok(e.iter().map(|mm| mm * 1e-3).collect())
 }
 
-/// Curvature bin: 0 straight, k for [edge k−1, edge k), last = beyond the last edge.
-fn bin_of(s: &Sample, edges: &[f64]) -> usize {
-    edges.partition_point(|&e| e <= s.curvature)
+/// Curvature bin of |κ| (1/m): 0 straight, k for [edge k−1, edge k), last = beyond the
+/// last edge.
+fn bin_of_curvature(curvature: f64, edges: &[f64]) -> usize {
+    edges.partition_point(|&e| e <= curvature)
 }
 
 /// Cant bin: 0 uncanted, k for (edge k−1, edge k], last = beyond the last edge.

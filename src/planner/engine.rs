@@ -75,10 +75,14 @@ pub enum PlannerError {
 }
 
 /// Profiles read once per file.
-struct ProfileFiles(HashMap<PathBuf, Profile>);
+pub(crate) struct ProfileFiles(HashMap<PathBuf, Profile>);
 
 impl ProfileFiles {
-    fn get(&mut self, path: &Path, kind: ProfileKind) -> Result<Profile, PlannerError> {
+    pub(crate) fn new() -> Self {
+        ProfileFiles(HashMap::new())
+    }
+
+    pub(crate) fn get(&mut self, path: &Path, kind: ProfileKind) -> Result<Profile, PlannerError> {
         if let Some(p) = self.0.get(path) {
             return Ok(p.clone());
         }
@@ -135,7 +139,9 @@ struct RailSpec {
     mix: Vec<(usize, usize, f64)>,
 }
 
-fn rails_of(
+/// The rails of profile files `paths` (left, right of travel) at gauge `gauge_m`, with the
+/// standard inclination.
+pub(crate) fn rails_of(
     files: &mut ProfileFiles,
     paths: &[PathBuf; 2],
     gauge_m: f64,
@@ -163,7 +169,7 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
     if fleet.vehicles.is_empty() {
         return Err(PlannerError::NoVehicles);
     }
-    let mut files = ProfileFiles(HashMap::new());
+    let mut files = ProfileFiles::new();
     let mut models = Vec::new();
     for vt in &fleet.vehicle_types {
         let m = VehicleModel::load(&vt.model).map_err(|e| PlannerError::Input {

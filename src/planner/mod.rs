@@ -15,6 +15,7 @@
 //! | shard files and merge | [`partial`] |
 //! | folding records into manifolds and distributions | [`aggregate`] |
 //! | the reprofiling-interval study | [`study`] |
+//! | wear check of the virtual track against the full network | [`virtual_check`] |
 //! | per-sample random streams, shards | [`seeds`], [`shard`] |
 
 pub mod aggregate;
@@ -29,6 +30,7 @@ pub mod settings;
 pub mod shard;
 pub mod study;
 pub mod trajectory;
+pub mod virtual_check;
 
 pub use aggregate::{FoldError, Forecast};
 pub use partial::{
