@@ -1,15 +1,19 @@
-//! `railwear operation sample` and `railwear virtual-track`: commands on scenarios.
+//! `railwear operation sample` and `railwear virtual-track` (with the planner's wear check of
+//! the virtual track): commands on scenarios.
 
 use std::path::PathBuf;
+use std::time::Instant;
 
 use clap::{Args, Subcommand};
 
 use super::CliError;
-use crate::network::{virtual_track, VirtualTrackOptions};
+use crate::network::{virtual_track, VirtualTrack, VirtualTrackOptions};
 use crate::operation::SampleSettings;
+use crate::planner::virtual_check::{WearCheck, WearCheckReport};
 use crate::report::operation_tables::{operation_tables, virtual_track_outputs};
 use crate::report::output::OutputDir;
 use crate::report::tables::write_tables;
+use crate::report::virtual_track_wear::{wear_check_markdown, wear_check_table};
 use crate::scenario::Scenario;
 
 #[derive(Debug, Subcommand)]
@@ -54,12 +58,17 @@ pub struct VirtualTrackArgs {
     /// Seed of the sampled history (with --days; default: the scenario's run.seed).
     #[arg(long)]
     pub seed: Option<u64>,
-    /// Output folder (written atomically): virtual_track.csv/.parquet and virtual_track.md.
+    /// Output folder (written atomically): virtual_track.csv/.parquet, virtual_track.md and,
+    /// with the wear check, virtual_track_wear.csv/.parquet.
     #[arg(long, default_value = "reports/virtual_track")]
     pub out: PathBuf,
     /// Replace the output folder if it exists and is not empty.
     #[arg(long)]
     pub overwrite: bool,
+    /// Skip the planner's wear check (wheel wear of the virtual track against the full
+    /// network's, by steady curving; run by default when the fleet has vehicles).
+    #[arg(long)]
+    pub no_wear_check: bool,
 }
 
 pub fn run_operation(cmd: OperationCommand) -> Result<(), CliError> {
@@ -146,13 +155,51 @@ pub fn run_virtual_track(args: VirtualTrackArgs) -> Result<(), CliError> {
     let vt = virtual_track(&scenario.network, &passes, &options)?;
     let (table, mut md) =
         virtual_track_outputs(&format!("{} (traffic: {weighting})", scenario.name), &vt);
+    let mut tables = vec![table];
+    if args.no_wear_check {
+        md.text.push_str("\nWear check: skipped (--no-wear-check).\n");
+    } else if scenario.fleet.vehicles.is_empty() {
+        md.text.push_str(
+            "\nWear check: none — the fleet has no vehicles simulated wheel by wheel.\n",
+        );
+    } else {
+        let started = Instant::now();
+        let report = wear_check(&scenario, &vt, &passes)?;
+        tables.push(wear_check_table(&report));
+        md.text
+            .push_str(&wear_check_markdown(&report, &scenario.planner.friction));
+        md.text.push_str(&format!(
+            "\nWear check run time: {:.1} s.\n",
+            started.elapsed().as_secs_f64()
+        ));
+    }
     md.text.push('\n');
-    write_tables(&out, &[table], std::slice::from_ref(&md))?;
+    write_tables(&out, &tables, std::slice::from_ref(&md))?;
     out.commit()?;
     print!("{}", md.text);
+    let names: Vec<String> = tables.iter().map(|t| format!("{}.csv/.parquet", t.name)).collect();
     println!(
-        "written to {} (virtual_track.csv, .parquet, .md)",
-        args.out.display()
+        "written to {} ({}, virtual_track.md)",
+        args.out.display(),
+        names.join(", ")
     );
     Ok(())
+}
+
+/// The wear check with a progress bar over its steady-curving solves.
+fn wear_check(
+    scenario: &Scenario,
+    vt: &VirtualTrack,
+    passes: &[[f64; 2]],
+) -> Result<WearCheckReport, CliError> {
+    let check = WearCheck::new(scenario, vt, passes)?;
+    let bar = indicatif::ProgressBar::new(check.solves() as u64);
+    if let Ok(style) = indicatif::ProgressStyle::with_template(
+        "{spinner} wear check: steady curving {pos}/{len} [{elapsed_precise} elapsed, ETA {eta}] {wide_bar}",
+    ) {
+        bar.set_style(style);
+    }
+    let report = check.run(&|| bar.inc(1));
+    bar.finish_and_clear();
+    Ok(report)
 }

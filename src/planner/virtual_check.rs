@@ -59,6 +59,8 @@
 use std::collections::HashMap;
 use std::path::PathBuf;
 
+use rayon::prelude::*;
+
 use crate::fleet::{Fleet, InitialProfile};
 use crate::network::{Direction, Network, VirtualTrack};
 use crate::operation::LeadingEnd;
@@ -402,16 +404,17 @@ impl WearCheck {
         Ok(())
     }
 
-    /// Solves every situation for every vehicle type and friction state, calling
-    /// `on_solve` after each solve, and compares the two sides.
-    pub fn run(&self, on_solve: &mut dyn FnMut()) -> WearCheckReport {
+    /// Solves every situation for every vehicle type and friction state — in parallel over
+    /// the situations (rayon), each worker with its own contact-table cache; a solve does
+    /// not depend on the cache's state, so neither do the results — calling `on_solve`
+    /// after each solve, and compares the two sides.
+    pub fn run(&self, on_solve: &(dyn Fn() + Sync)) -> WearCheckReport {
         let mut types = Vec::new();
         let mut failures = Vec::new();
         for t in &self.types {
-            let mut core = QuasiStaticCore::new(&t.model, self.law);
             let mut sums = TypeSums::new(&t.wheels);
             for &(mu, w_mu) in &self.friction {
-                let loads = self.solve_all(&mut core, t, mu, on_solve);
+                let loads = self.solve_all(t, mu, on_solve);
                 let failed: Vec<bool> = loads.iter().map(Result::is_err).collect();
                 failures.extend(self.failures_of(t, mu, &loads));
                 self.accumulate(&mut sums, &loads, &failed, w_mu);
@@ -435,28 +438,30 @@ impl WearCheck {
 
     fn solve_all(
         &self,
-        core: &mut QuasiStaticCore,
         t: &CheckedType,
         mu: f64,
-        on_solve: &mut dyn FnMut(),
+        on_solve: &(dyn Fn() + Sync),
     ) -> Vec<Result<Vec<WearLoad>, String>> {
         self.situations
-            .iter()
-            .map(|s| {
-                let case = CurveCase {
-                    radius_m: s.radius_m,
-                    cant_m: s.cant_m,
-                    speed_mps: s.speed_mps,
-                    leading: LeadingEnd::One,
-                    friction: mu,
-                };
-                let out = core
-                    .loads(&t.wheels, &self.rails[s.rails], &case, true, None)
-                    .map(|l| l.wheels)
-                    .map_err(|e| e.to_string());
-                on_solve();
-                out
-            })
+            .par_iter()
+            .map_init(
+                || QuasiStaticCore::new(&t.model, self.law),
+                |core, s| {
+                    let case = CurveCase {
+                        radius_m: s.radius_m,
+                        cant_m: s.cant_m,
+                        speed_mps: s.speed_mps,
+                        leading: LeadingEnd::One,
+                        friction: mu,
+                    };
+                    let out = core
+                        .loads(&t.wheels, &self.rails[s.rails], &case, true, None)
+                        .map(|l| l.wheels)
+                        .map_err(|e| e.to_string());
+                    on_solve();
+                    out
+                },
+            )
             .collect()
     }
 

@@ -14,3 +14,4 @@ pub mod plot;
 pub mod profile_plot;
 pub mod tables;
 pub mod track_plot;
+pub mod virtual_track_wear;
