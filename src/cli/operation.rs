@@ -157,11 +157,11 @@ pub fn run_virtual_track(args: VirtualTrackArgs) -> Result<(), CliError> {
         virtual_track_outputs(&format!("{} (traffic: {weighting})", scenario.name), &vt);
     let mut tables = vec![table];
     if args.no_wear_check {
-        md.text.push_str("\nWear check: skipped (--no-wear-check).\n");
+        md.text
+            .push_str("\nWear check: skipped (--no-wear-check).\n");
     } else if scenario.fleet.vehicles.is_empty() {
-        md.text.push_str(
-            "\nWear check: none — the fleet has no vehicles simulated wheel by wheel.\n",
-        );
+        md.text
+            .push_str("\nWear check: none — the fleet has no vehicles simulated wheel by wheel.\n");
     } else {
         let started = Instant::now();
         let report = wear_check(&scenario, &vt, &passes)?;
@@ -177,7 +177,10 @@ pub fn run_virtual_track(args: VirtualTrackArgs) -> Result<(), CliError> {
     write_tables(&out, &tables, std::slice::from_ref(&md))?;
     out.commit()?;
     print!("{}", md.text);
-    let names: Vec<String> = tables.iter().map(|t| format!("{}.csv/.parquet", t.name)).collect();
+    let names: Vec<String> = tables
+        .iter()
+        .map(|t| format!("{}.csv/.parquet", t.name))
+        .collect();
     println!(
         "written to {} ({}, virtual_track.md)",
         args.out.display(),

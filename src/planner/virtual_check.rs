@@ -106,7 +106,9 @@ pub enum WearCheckError {
     Profile(#[from] PlannerError),
     #[error("traffic: {given} sections given for a network of {expected} sections")]
     TrafficShape { given: usize, expected: usize },
-    #[error("traffic of section {section} ({id}) = {value}: passes must be finite and not negative")]
+    #[error(
+        "traffic of section {section} ({id}) = {value}: passes must be finite and not negative"
+    )]
     BadTraffic {
         section: usize,
         id: String,
@@ -163,9 +165,11 @@ pub struct WearCheck {
     types: Vec<CheckedType>,
     /// Vehicle types of the fleet without vehicles (not checked).
     pub skipped_types: Vec<String>,
-    /// Rail sets (left, right of travel) and their labels.
+    /// Rail sets (left, right of travel), their labels (file names, gauge) and their keys
+    /// (files, gauge bits).
     pub rails: Vec<Rails>,
     pub rail_labels: Vec<String>,
+    rail_keys: Vec<([PathBuf; 2], u64)>,
     /// Distinct situations to solve (curved, radius ≤ [`STRAIGHT_RADIUS_M`]).
     pub situations: Vec<Situation>,
     full: Vec<Entry>,
@@ -258,6 +262,9 @@ pub struct WearCheckReport {
     /// Steady-curving solves run (situations × friction states × vehicle types).
     pub solves: usize,
     pub failures: Vec<SolveFailure>,
+    /// Largest equilibrium residual accepted by a solve (over the vehicle weight; at most
+    /// [`crate::planner::quasi_static::ACCEPTED_RESIDUAL`]).
+    pub worst_residual: f64,
     /// Rails the virtual track ran on.
     pub virtual_rails: String,
 }
@@ -279,6 +286,7 @@ impl WearCheck {
             skipped_types,
             rails: Vec::new(),
             rail_labels: Vec::new(),
+            rail_keys: Vec::new(),
             situations: Vec::new(),
             full: Vec::new(),
             full_total: 0.0,
@@ -308,17 +316,24 @@ impl WearCheck {
         let s = network.section(section);
         let paths = travel_rails(s, direction);
         let gauge_m = s.geometry.nominal_gauge_m();
-        let label = format!(
-            "{} | {} at gauge {:.1} mm",
-            paths[0].display(),
-            paths[1].display(),
-            gauge_m * MM_PER_M
-        );
-        if let Some(i) = self.rail_labels.iter().position(|l| *l == label) {
+        let key = (paths.clone(), gauge_m.to_bits());
+        if let Some(i) = self.rail_keys.iter().position(|k| *k == key) {
             return Ok(i);
         }
+        let name = |p: &PathBuf| {
+            p.file_name().map_or_else(
+                || p.display().to_string(),
+                |n| n.to_string_lossy().into_owned(),
+            )
+        };
         self.rails.push(rails_of(files, &paths, gauge_m)?);
-        self.rail_labels.push(label);
+        self.rail_labels.push(format!(
+            "{} (left), {} (right), gauge {:.1} mm",
+            name(&paths[0]),
+            name(&paths[1]),
+            gauge_m * MM_PER_M
+        ));
+        self.rail_keys.push(key);
         Ok(self.rails.len() - 1)
     }
 
@@ -411,10 +426,12 @@ impl WearCheck {
     pub fn run(&self, on_solve: &(dyn Fn() + Sync)) -> WearCheckReport {
         let mut types = Vec::new();
         let mut failures = Vec::new();
+        let mut worst_residual: f64 = 0.0;
         for t in &self.types {
             let mut sums = TypeSums::new(&t.wheels);
             for &(mu, w_mu) in &self.friction {
-                let loads = self.solve_all(t, mu, on_solve);
+                let (loads, residual) = self.solve_all(t, mu, on_solve);
+                worst_residual = worst_residual.max(residual);
                 let failed: Vec<bool> = loads.iter().map(Result::is_err).collect();
                 failures.extend(self.failures_of(t, mu, &loads));
                 self.accumulate(&mut sums, &loads, &failed, w_mu);
@@ -427,22 +444,23 @@ impl WearCheck {
             situations: self.situations.len(),
             solves: self.solves(),
             failures,
-            virtual_rails: self
-                .virtual_track
-                .first()
-                .map_or_else(String::new, |e| {
-                    self.rail_labels[self.situations[e.situation].rails].clone()
-                }),
+            worst_residual,
+            virtual_rails: self.virtual_track.first().map_or_else(String::new, |e| {
+                self.rail_labels[self.situations[e.situation].rails].clone()
+            }),
         }
     }
 
+    /// The loads of every situation at friction `mu`, and the largest equilibrium residual
+    /// accepted.
     fn solve_all(
         &self,
         t: &CheckedType,
         mu: f64,
         on_solve: &(dyn Fn() + Sync),
-    ) -> Vec<Result<Vec<WearLoad>, String>> {
-        self.situations
+    ) -> (Vec<Result<Vec<WearLoad>, String>>, f64) {
+        let solved: Vec<(Result<Vec<WearLoad>, String>, f64)> = self
+            .situations
             .par_iter()
             .map_init(
                 || QuasiStaticCore::new(&t.model, self.law),
@@ -459,10 +477,14 @@ impl WearCheck {
                         .map(|l| l.wheels)
                         .map_err(|e| e.to_string());
                     on_solve();
-                    out
+                    // A core's worst residual only grows: the largest over the results is
+                    // the largest of all solves.
+                    (out, core.worst_residual)
                 },
             )
-            .collect()
+            .collect();
+        let worst = solved.iter().map(|(_, r)| *r).fold(0.0, f64::max);
+        (solved.into_iter().map(|(l, _)| l).collect(), worst)
     }
 
     fn failures_of(
@@ -504,7 +526,11 @@ impl WearCheck {
         let weights = self.valid_weights(failed);
         for (entries, side_weights, depth) in [
             (&self.full, &weights.full, &mut sums.full),
-            (&self.virtual_track, &weights.virtual_track, &mut sums.virtual_track),
+            (
+                &self.virtual_track,
+                &weights.virtual_track,
+                &mut sums.virtual_track,
+            ),
         ] {
             for (e, &w) in entries.iter().zip(side_weights) {
                 let Some(Ok(wheels)) = loads.get(e.situation).filter(|_| w > 0.0) else {
@@ -740,4 +766,76 @@ fn load_model(fleet: &Fleet, index: usize) -> Result<VehicleModel, WearCheckErro
         });
     }
     Ok(model)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two classes: class 0 (p 0.6) holds network situations 0 (weight 40) and 1 (20);
+    /// class 1 (p 0.2) holds situation 2 (20); 20 vehicle-km straight (p 0.2). Virtual-track
+    /// situations 3, 4 (class 0) and 5, 6 (class 1), half the class weight each.
+    fn two_class_check() -> WearCheck {
+        let entry = |situation, weight, class| Entry {
+            situation,
+            weight,
+            class: Some(class),
+        };
+        WearCheck {
+            types: Vec::new(),
+            skipped_types: Vec::new(),
+            rails: Vec::new(),
+            rail_labels: Vec::new(),
+            rail_keys: Vec::new(),
+            situations: Vec::new(),
+            full: vec![entry(0, 40.0, 0), entry(1, 20.0, 0), entry(2, 20.0, 1)],
+            full_total: 100.0,
+            virtual_track: vec![
+                entry(3, 0.3, 0),
+                entry(4, 0.3, 0),
+                entry(5, 0.1, 1),
+                entry(6, 0.1, 1),
+            ],
+            class_weights: vec![0.6, 0.2, 0.2],
+            friction: vec![(0.3, 1.0)],
+            law: WearLaw::default_named("tgamma").expect("built-in law"),
+        }
+    }
+
+    fn close(a: &[f64], b: &[f64]) -> bool {
+        a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-15)
+    }
+
+    #[test]
+    fn without_failures_the_weights_are_the_shares() {
+        let w = two_class_check().valid_weights(&[false; 7]);
+        assert!(close(&w.full, &[0.4, 0.2, 0.2]), "{:?}", w.full);
+        assert!(close(&w.virtual_track, &[0.3, 0.3, 0.1, 0.1]));
+        assert_eq!((w.excluded_full, w.excluded_virtual), (0.0, 0.0));
+    }
+
+    /// Network situation 1 fails: 20 of 100 vehicle-km leave the network and class 0 (its
+    /// hands keep 0.2 each); both sides renormalise to the 0.8 that remains.
+    #[test]
+    fn a_failed_network_situation_leaves_both_sides() {
+        let mut failed = [false; 7];
+        failed[1] = true;
+        let w = two_class_check().valid_weights(&failed);
+        assert!(close(&w.full, &[0.5, 0.0, 0.25]), "{:?}", w.full);
+        assert!(close(&w.virtual_track, &[0.25, 0.25, 0.125, 0.125]));
+        assert!((w.excluded_full - 0.2).abs() < 1e-15);
+        assert!((w.excluded_virtual - 0.2).abs() < 1e-15);
+    }
+
+    /// One hand of class 1 fails: the class and its network situation 2 leave.
+    #[test]
+    fn a_failed_class_takes_its_network_situations_with_it() {
+        let mut failed = [false; 7];
+        failed[6] = true;
+        let w = two_class_check().valid_weights(&failed);
+        assert!(close(&w.full, &[0.5, 0.25, 0.0]), "{:?}", w.full);
+        assert!(close(&w.virtual_track, &[0.375, 0.375, 0.0, 0.0]));
+        assert!((w.excluded_full - 0.2).abs() < 1e-15);
+        assert!((w.excluded_virtual - 0.2).abs() < 1e-15);
+    }
 }

@@ -49,7 +49,13 @@ struct Rows {
 }
 
 impl Rows {
-    fn push(&mut self, vehicle_type: &str, wheel: &str, area: RateComparison, depth: RateComparison) {
+    fn push(
+        &mut self,
+        vehicle_type: &str,
+        wheel: &str,
+        area: RateComparison,
+        depth: RateComparison,
+    ) {
         self.vehicle_type.push(vehicle_type.to_string());
         self.wheel.push(wheel.to_string());
         self.area[0].push(area.full);
@@ -74,7 +80,10 @@ impl Rows {
                 "virtual_max_depth_mm_per_1000km",
                 ColumnData::F64(virtual_depth),
             )
-            .with("max_depth_relative_error", ColumnData::OptF64(self.depth_error))
+            .with(
+                "max_depth_relative_error",
+                ColumnData::OptF64(self.depth_error),
+            )
     }
 }
 
@@ -89,7 +98,7 @@ pub fn wear_check_markdown(report: &WearCheckReport, friction: &[(f64, f64)]) ->
         "Wheel wear by the planner's steady-curving core with each vehicle type's initial wheels \
          (its first vehicle), friction states {}; rates per 1000 km of the traffic mix, straight \
          track included. Pieces and classes with R > 3000 m have no quasi-static wear. Virtual \
-         track: each class half left, half right, on the rails {}. Per wheel: \
+         track: each class half left, half right, on the rails of the network's first section ({}). Per wheel: \
          `virtual_track_wear.csv`.\n\n",
         friction
             .iter()
@@ -98,7 +107,9 @@ pub fn wear_check_markdown(report: &WearCheckReport, friction: &[(f64, f64)]) ->
             .join(", "),
         report.virtual_rails
     ));
-    md.push_str("| vehicle type | fleet-mean rate | full network | virtual track | relative error |\n");
+    md.push_str(
+        "| vehicle type | fleet-mean rate | full network | virtual track | relative error |\n",
+    );
     md.push_str("|---|---|---:|---:|---:|\n");
     for t in &report.types {
         for (name, r) in [
@@ -115,8 +126,11 @@ pub fn wear_check_markdown(report: &WearCheckReport, friction: &[(f64, f64)]) ->
         }
     }
     md.push_str(&format!(
-        "\n{} distinct situations solved per vehicle type and friction state ({} steady-curving solves).\n",
-        report.situations, report.solves
+        "\n{} distinct situations solved per vehicle type and friction state ({} steady-curving solves); \
+         largest equilibrium residual accepted {:.1e} of the vehicle weight (where Newton stalls \
+         near the accepted bound, a solve's loads move by up to a few tenths of a percent with \
+         its inputs: read smaller relative errors as agreement).\n",
+        report.situations, report.solves, report.worst_residual
     ));
     if !report.skipped_types.is_empty() {
         md.push_str(&format!(
