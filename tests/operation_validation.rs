@@ -339,9 +339,11 @@ fn cli_virtual_track_writes_the_table_and_markdown() {
     let dir = common::temp_dir("vt-cli");
     let out = dir.join("vt");
     let scenario = common::networks_dir().join("default_scenario.toml");
+    // The planner's wear check (tests/virtual_track_wear.rs) would add ≈ 1 min here.
     run_args(&[
         "virtual-track",
         scenario.to_str().unwrap(),
+        "--no-wear-check",
         "--classes",
         "5",
         "--out",
@@ -365,6 +367,7 @@ fn cli_virtual_track_writes_the_table_and_markdown() {
     run_args(&[
         "virtual-track",
         scenario.to_str().unwrap(),
+        "--no-wear-check",
         "--days",
         "2",
         "--out",
