@@ -30,6 +30,15 @@ use crate::wear::{EvolutionError, LoadBasis, WearGrid, WearLaw, WearLoad};
 /// 0.2). The worst residual accepted is reported in the summary.
 pub const ACCEPTED_RESIDUAL: f64 = 5e-3;
 
+/// Half range of the planner's contact tables (m): ±12 mm, the contact module's default
+/// range (issue 3), instead of the dynamics' ±20 mm. A steady state keeps each wheelset
+/// within its flange contact (≈ 6–7 mm for S1002 on 1435 mm gauge, see `railwear curving`);
+/// the rows inside the range are those of the wider table, so the loads agree within the
+/// equilibrium's tolerance (`tests/planner_tables.rs`), and
+/// building 241 instead of 401 nodes cuts the table time of every wear step by 40 %. A
+/// wheelset pushed beyond it has climbed its flange and is an error.
+pub const PLANNER_TABLE_HALF_RANGE_M: f64 = 0.012;
+
 /// Wear loads of one cell.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CellLoads {
@@ -95,7 +104,7 @@ impl<'a> QuasiStaticCore<'a> {
         Self {
             model,
             law,
-            cache: TableCache::new(),
+            cache: TableCache::with_half_range(PLANNER_TABLE_HALF_RANGE_M),
             worst_residual: 0.0,
             patch: PatchWear::new(),
         }

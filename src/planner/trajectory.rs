@@ -330,7 +330,7 @@ impl<'a> WheelTrajectory<'a> {
         }
         self.steps.push(next);
         // Tables of the previous state are never asked for again.
-        self.core.cache = crate::vehicle::setup::TableCache::new();
+        self.core.cache.clear();
         Ok(())
     }
 
@@ -639,7 +639,7 @@ impl<'a> RailTrajectory<'a> {
             measures,
         });
         for t in &mut self.traffic {
-            t.core.cache = crate::vehicle::setup::TableCache::new();
+            t.core.cache.clear();
         }
         Ok(())
     }

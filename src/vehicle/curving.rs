@@ -206,7 +206,7 @@ pub fn steady_curving(
 /// switching on and off between iterates) the best iterate is accepted if its residual is
 /// below `accept` (largest generalised-force imbalance over the vehicle weight); without
 /// `allow_settling` the time-domain settling run that [`steady_curving`] falls back on last
-/// is skipped (the continuation start is still tried); `start` (positions of a nearby equilibrium) replaces the staged start from the
+/// is skipped (and, after a warm start, the continuation from the centred vehicle too); `start` (positions of a nearby equilibrium) replaces the staged start from the
 /// centred vehicle. The solution's `residual` is the one reached.
 pub fn steady_curving_within(
     model: &VehicleModel,
@@ -236,6 +236,10 @@ pub fn steady_curving_within(
         Ok(q) => Ok(q),
         // A stalled Newton close enough: accept it without the (costly) settling run.
         Err(e) if solver.best.as_ref().is_some_and(|(b, _)| *b < accept) => Err(e),
+        // A warm start that stalls without settling: the caller has a fallback (the
+        // planner reuses the cell's previous loads); a continuation from the centred vehicle
+        // would cost several staged solves.
+        Err(e) if start.is_some() && !allow_settling => Err(e),
         Err(e) => {
             let halvings = CONTINUATION_HALVINGS;
             match continuation_start(model, contacts, case, &settings, halvings)

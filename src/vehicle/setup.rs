@@ -50,15 +50,37 @@ pub struct TableKey {
     pub material_bits: [u64; 2],
 }
 
-/// Contact tables by their inputs.
-#[derive(Debug, Clone, Default)]
+/// Contact tables by their inputs, all built over one shift range.
+#[derive(Debug, Clone)]
 pub struct TableCache {
     tables: HashMap<TableKey, Arc<WheelRailTable>>,
+    /// Half range of the tables it builds (m).
+    half_range_m: f64,
+}
+
+impl Default for TableCache {
+    /// Tables over ±[`crate::vehicle::wheel_rail::TABLE_HALF_RANGE_M`].
+    fn default() -> Self {
+        Self::with_half_range(crate::vehicle::wheel_rail::TABLE_HALF_RANGE_M)
+    }
 }
 
 impl TableCache {
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// A cache whose tables span ±`half_range_m` (m).
+    pub fn with_half_range(half_range_m: f64) -> Self {
+        Self {
+            tables: HashMap::new(),
+            half_range_m,
+        }
+    }
+
+    /// Forgets every table (the range is kept).
+    pub fn clear(&mut self) {
+        self.tables.clear();
     }
 
     pub fn len(&self) -> usize {
@@ -104,11 +126,13 @@ impl TableCache {
                 missing.push(i);
             }
         }
+        let half_range = self.half_range_m;
         let built: Vec<_> = missing
             .par_iter()
             .map(|&i| {
                 let r = &requests[i];
-                WheelRailTable::build(r.wheels, r.rails, r.params, material).map(Arc::new)
+                WheelRailTable::build_within(r.wheels, r.rails, r.params, material, half_range)
+                    .map(Arc::new)
             })
             .collect();
         let mut failed = HashMap::new();

@@ -160,12 +160,26 @@ pub struct WheelRailTable {
 }
 
 impl WheelRailTable {
-    /// Builds the table of wheels `[left, right]` on rails `[left, right]`.
+    /// Builds the table of wheels `[left, right]` on rails `[left, right]` over
+    /// ±[`TABLE_HALF_RANGE_M`].
     pub fn build(
         wheels: [&Profile; 2],
         rails: [&Profile; 2],
         params: GeometryParams,
         material: Material,
+    ) -> Result<Self, ContactError> {
+        Self::build_within(wheels, rails, params, material, TABLE_HALF_RANGE_M)
+    }
+
+    /// As [`WheelRailTable::build`] over ±`half_range_m` (m): the nodes are those of the
+    /// wider table inside that range (each node is solved from its neighbour's roll,
+    /// marching out from the centre).
+    pub fn build_within(
+        wheels: [&Profile; 2],
+        rails: [&Profile; 2],
+        params: GeometryParams,
+        material: Material,
+        half_range_m: f64,
     ) -> Result<Self, ContactError> {
         let options = GeometryOptions {
             max_separation_m: MAX_SEPARATION_M,
@@ -173,8 +187,8 @@ impl WheelRailTable {
         };
         let geometry = ContactGeometry::new(wheels, rails, params, 0.0, options)?;
         let range = ShiftRange {
-            from_m: -TABLE_HALF_RANGE_M,
-            to_m: TABLE_HALF_RANGE_M,
+            from_m: -half_range_m,
+            to_m: half_range_m,
             step_m: TABLE_STEP_M,
         };
         let table = ContactTable::build_truncated(&geometry, &range, TABLE_KEEP_HALF_RANGE_M)?;
