@@ -6,6 +6,7 @@
 //! [`TRANSITION_PIECE_M`], each carrying its midpoint values (the midpoint rule is exact for
 //! the length-weighted mean of curvature and cant over the transition, which are linear).
 
+use super::graph::Direction;
 use crate::track::{ElementKind, Section};
 
 /// Longest piece a transition is cut into, m. A 1 m piece of the sharpest clothoid bundled
@@ -33,6 +34,15 @@ impl Piece {
             f64::INFINITY
         } else {
             1.0 / self.curvature_per_m.abs()
+        }
+    }
+
+    /// Curvature relative to the direction of travel, 1/m: > 0 a curve to the left of a
+    /// vehicle running in `direction` (reverse running flips the hand).
+    pub fn curvature_along(&self, direction: Direction) -> f64 {
+        match direction {
+            Direction::Forward => self.curvature_per_m,
+            Direction::Reverse => -self.curvature_per_m,
         }
     }
 

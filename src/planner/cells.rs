@@ -80,11 +80,7 @@ pub fn wheel_cells(network: &Network, histories: &[&VehicleHistory]) -> Vec<Whee
                 if radius > STRAIGHT_RADIUS_M {
                     continue;
                 }
-                // Curvature relative to travel: reverse running flips the hand.
-                let k = match run.direction {
-                    Direction::Forward => p.curvature_per_m,
-                    Direction::Reverse => -p.curvature_per_m,
-                };
+                let k = p.curvature_along(run.direction);
                 let key = CellKey {
                     rails: travel_rails(section, run.direction),
                     radius_bin: curve_class_of(radius) as i32,
@@ -163,13 +159,7 @@ pub fn rail_cells(network: &Network, reference: &[VehicleHistory]) -> Vec<RailCe
                 .iter()
                 .filter(|p| p.radius_m() <= STRAIGHT_RADIUS_M)
                 .max_by(|a, b| a.curvature_per_m.abs().total_cmp(&b.curvature_per_m.abs()));
-            let radius_m = tightest.map(|p| {
-                let k = match direction {
-                    Direction::Forward => p.curvature_per_m,
-                    Direction::Reverse => -p.curvature_per_m,
-                };
-                1.0 / k
-            });
+            let radius_m = tightest.map(|p| 1.0 / p.curvature_along(direction));
             let (mut two, mut all) = (0.0, 0.0);
             for h in reference {
                 for r in h.runs.iter().filter(|r| r.section as usize == i) {

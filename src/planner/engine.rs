@@ -689,28 +689,25 @@ pub fn plan_policies(
 /// would have needed: each sample would have computed the trajectories of its friction
 /// state (to the same lengths, an estimate from above the shared lengths).
 fn cache_stats(t: &Trajectories, friction: &[(f64, f64)], records: &[SampleRecord]) -> CacheStats {
+    // (friction state, counts) of every wheel and rail trajectory.
+    let wheel_counts = t.wheels.iter().flat_map(|set| {
+        set.iter()
+            .enumerate()
+            .filter_map(|(f, traj)| traj.lock().ok().map(|g| (f, g.counts())))
+    });
+    let rail_counts = t.rails.iter().flat_map(|set| {
+        set.iter()
+            .enumerate()
+            .filter_map(|(f, traj)| traj.lock().ok().map(|g| (f, g.counts())))
+    });
     let mut per_state = vec![0u64; friction.len()];
     let mut worst_residual: f64 = 0.0;
     let (mut reused_solves, mut unworn_cells) = (0, 0);
-    for set in &t.wheels {
-        for (f, traj) in set.iter().enumerate() {
-            if let Ok(g) = traj.lock() {
-                per_state[f] += g.evaluations;
-                worst_residual = worst_residual.max(g.worst_residual());
-                reused_solves += g.reused;
-                unworn_cells += g.dropped;
-            }
-        }
-    }
-    for set in &t.rails {
-        for (f, traj) in set.iter().enumerate() {
-            if let Ok(g) = traj.lock() {
-                per_state[f] += g.evaluations;
-                worst_residual = worst_residual.max(g.worst_residual());
-                reused_solves += g.reused;
-                unworn_cells += g.dropped;
-            }
-        }
+    for (f, c) in wheel_counts.chain(rail_counts) {
+        per_state[f] += c.evaluations;
+        worst_residual = worst_residual.max(c.worst_residual);
+        reused_solves += c.reused;
+        unworn_cells += c.dropped;
     }
     let computed: u64 = per_state.iter().sum();
     let requests: u64 = records

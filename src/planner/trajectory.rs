@@ -31,6 +31,18 @@ use crate::vehicle::setup::Rails;
 use crate::wear::update::{update_profile, Smoothing, UpdateScratch};
 use crate::wear::{StepStrategy, WearLoad};
 
+/// What the steady-curving solves of a trajectory did (for the cache statistics).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SolveCounts {
+    pub evaluations: u64,
+    /// Solves that stalled and took the previous state's loads of their cell.
+    pub reused: u64,
+    /// Wide-curve cells without an equilibrium, taken as unworn.
+    pub dropped: u64,
+    /// Largest equilibrium residual accepted.
+    pub worst_residual: f64,
+}
+
 /// Maintenance measures of a wheel state, m.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct WheelState {
@@ -347,9 +359,14 @@ impl<'a> WheelTrajectory<'a> {
         Ok((depth, m))
     }
 
-    /// Largest equilibrium residual accepted by its steady-curving solves.
-    pub fn worst_residual(&self) -> f64 {
-        self.core.worst_residual
+    /// What its steady-curving solves did.
+    pub fn counts(&self) -> SolveCounts {
+        SolveCounts {
+            evaluations: self.evaluations,
+            reused: self.reused,
+            dropped: self.dropped,
+            worst_residual: self.core.worst_residual,
+        }
     }
 
     /// Measures only (no depth vector): the daily limit check.
@@ -644,12 +661,18 @@ impl<'a> RailTrajectory<'a> {
         Ok(())
     }
 
-    /// Largest equilibrium residual accepted by its steady-curving solves.
-    pub fn worst_residual(&self) -> f64 {
-        self.traffic
-            .iter()
-            .map(|t| t.core.worst_residual)
-            .fold(0.0, f64::max)
+    /// What its steady-curving solves did.
+    pub fn counts(&self) -> SolveCounts {
+        SolveCounts {
+            evaluations: self.evaluations,
+            reused: self.reused,
+            dropped: self.dropped,
+            worst_residual: self
+                .traffic
+                .iter()
+                .map(|t| t.core.worst_residual)
+                .fold(0.0, f64::max),
+        }
     }
 
     /// Depths and measures of rail `k` (0 left, 1 right of travel) at reference passages.

@@ -362,10 +362,7 @@ impl WearCheck {
                     if p.radius_m() > STRAIGHT_RADIUS_M {
                         continue;
                     }
-                    let k = match direction {
-                        Direction::Forward => p.curvature_per_m,
-                        Direction::Reverse => -p.curvature_per_m,
-                    };
+                    let k = p.curvature_along(direction);
                     let situation = Situation {
                         radius_m: 1.0 / k,
                         cant_m: p.cant_outer_m(),
