@@ -66,33 +66,54 @@ struct CellSum {
     speed_length: f64,
 }
 
+/// How often each section was run in each direction with each end leading.
+///
+/// Counted first because a year of a fleet's reference history has ≈ 10⁵–10⁶ runs while a
+/// network has a few hundred (section, direction, end) combinations; the per-piece sums
+/// below then run once per combination (weighted by its count) instead of once per run.
+type RunKey = (u32, Direction, LeadingEnd);
+
+fn run_counts<'h>(
+    histories: impl IntoIterator<Item = &'h VehicleHistory>,
+) -> BTreeMap<RunKey, f64> {
+    let mut counts = BTreeMap::new();
+    for h in histories {
+        for run in &h.runs {
+            *counts
+                .entry((run.section, run.direction, run.leading_end))
+                .or_insert(0.0) += 1.0;
+        }
+    }
+    counts
+}
+
 /// Wheel cells of one vehicle type from the reference histories of its vehicles.
 pub fn wheel_cells(network: &Network, histories: &[&VehicleHistory]) -> Vec<WheelCell> {
     let mut sums: BTreeMap<CellKey, CellSum> = BTreeMap::new();
     let mut total = 0.0;
-    for h in histories {
-        for run in &h.runs {
-            let section = network.section(run.section as usize);
-            let speed = section.speed_mps(run.direction);
-            for p in section.pieces() {
-                total += p.length_m;
-                let radius = p.radius_m();
-                if radius > STRAIGHT_RADIUS_M {
-                    continue;
-                }
-                let k = p.curvature_along(run.direction);
-                let key = CellKey {
-                    rails: travel_rails(section, run.direction),
-                    radius_bin: curve_class_of(radius) as i32,
-                    left: k > 0.0,
-                    leading_two: run.leading_end == LeadingEnd::Two,
-                };
-                let s = sums.entry(key).or_default();
-                s.length += p.length_m;
-                s.curvature_length += k.abs() * p.length_m;
-                s.cant_length += p.cant_outer_m() * p.length_m;
-                s.speed_length += speed * p.length_m;
+    for (&(section, direction, leading_end), &count) in &run_counts(histories.iter().copied()) {
+        let section = network.section(section as usize);
+        let speed = section.speed_mps(direction);
+        let rails = travel_rails(section, direction);
+        for p in section.pieces() {
+            let length = count * p.length_m;
+            total += length;
+            let radius = p.radius_m();
+            if radius > STRAIGHT_RADIUS_M {
+                continue;
             }
+            let k = p.curvature_along(direction);
+            let key = CellKey {
+                rails: rails.clone(),
+                radius_bin: curve_class_of(radius) as i32,
+                left: k > 0.0,
+                leading_two: leading_end == LeadingEnd::Two,
+            };
+            let s = sums.entry(key).or_default();
+            s.length += length;
+            s.curvature_length += k.abs() * length;
+            s.cant_length += p.cant_outer_m() * length;
+            s.speed_length += speed * length;
         }
     }
     if total <= 0.0 {
@@ -147,6 +168,7 @@ pub struct RailCell {
 
 /// Rail cells of every (section, track) of the network.
 pub fn rail_cells(network: &Network, reference: &[VehicleHistory]) -> Vec<RailCell> {
+    let counts = run_counts(reference);
     let mut out = Vec::new();
     for (i, section) in network.sections().iter().enumerate() {
         for &track in section.tracks() {
@@ -161,13 +183,13 @@ pub fn rail_cells(network: &Network, reference: &[VehicleHistory]) -> Vec<RailCe
                 .max_by(|a, b| a.curvature_per_m.abs().total_cmp(&b.curvature_per_m.abs()));
             let radius_m = tightest.map(|p| 1.0 / p.curvature_along(direction));
             let (mut two, mut all) = (0.0, 0.0);
-            for h in reference {
-                for r in h.runs.iter().filter(|r| r.section as usize == i) {
-                    if section.track_use(r.direction) == track {
-                        all += 1.0;
-                        if r.leading_end == LeadingEnd::Two {
-                            two += 1.0;
-                        }
+            let runs = counts.range((i as u32, Direction::Forward, LeadingEnd::One)..);
+            for (&(_, direction, leading_end), &count) in runs.take_while(|(k, _)| k.0 == i as u32)
+            {
+                if section.track_use(direction) == track {
+                    all += count;
+                    if leading_end == LeadingEnd::Two {
+                        two += count;
                     }
                 }
             }

@@ -29,6 +29,7 @@ use crate::planner::record::{
     WheelClassInfo,
 };
 use crate::planner::sample::{run_sample, SampleContext, Trajectories};
+use crate::planner::settings::WheelPositions;
 use crate::planner::shard::Shard;
 use crate::planner::trajectory::{
     RailTraffic, RailTrajectory, StepSettings, WeightedCell, WheelTrajectory,
@@ -245,10 +246,22 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
         wheel_width_m.push(profiles.iter().map(width_m).collect());
     }
     let grid_points = scenario.planner.grid_points;
+    // Grids on the profiles as the trajectories start from them (resampled to the update's
+    // node count), so that a state's depth is zero where it has not worn.
+    let grid_on = |p: &Profile, nodes: usize| -> Result<ProfileGrid, PlannerError> {
+        let start = p
+            .resampled(nodes)
+            .map_err(|e| PlannerError::Setup(format!("initial profile: {e}")))?;
+        Ok(ProfileGrid::on(&start, grid_points))
+    };
     let set_grids: Vec<Vec<ProfileGrid>> = start_sets
         .iter()
-        .map(|(_, ps)| ps.iter().map(|p| ProfileGrid::on(p, grid_points)).collect())
-        .collect();
+        .map(|(_, ps)| {
+            ps.iter()
+                .map(|p| grid_on(p, scenario.planner.wheel_nodes))
+                .collect::<Result<Vec<_>, _>>()
+        })
+        .collect::<Result<Vec<_>, _>>()?;
     let mut wheel_classes = Vec::new();
     let mut class_index: HashMap<(usize, usize), usize> = HashMap::new();
     let mut wheel_class = Vec::new();
@@ -337,8 +350,8 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
             Some(i) => i,
             None => {
                 let grids = [
-                    ProfileGrid::on(&rails.profiles[0], grid_points),
-                    ProfileGrid::on(&rails.profiles[1], grid_points),
+                    grid_on(&rails.profiles[0], scenario.planner.rail_nodes)?,
+                    grid_on(&rails.profiles[1], scenario.planner.rail_nodes)?,
                 ];
                 rail_specs.push(RailSpec {
                     cell,
@@ -407,6 +420,23 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
                 format!("{}, {}", p.wheel_nodes, p.rail_nodes),
             ),
             ("grid points".into(), p.grid_points.to_string()),
+            (
+                "wheel positions".into(),
+                match p.wheel_positions {
+                    WheelPositions::Each => "each position on its own loads".into(),
+                    WheelPositions::VehicleMean => {
+                        "one profile per vehicle under the mean load of its wheels".into()
+                    }
+                },
+            ),
+            (
+                "contact geometry".into(),
+                format!(
+                    "a wheelset's table is rebuilt once a wheel has moved {} of the step's \
+                     depth limit",
+                    crate::planner::trajectory::GEOMETRY_REFRESH_FRACTION
+                ),
+            ),
             (
                 "load cells".into(),
                 format!(
@@ -490,6 +520,7 @@ fn step_settings(scenario: &Scenario) -> StepSettings {
         smoothing: Smoothing::default(),
         wheel_nodes: scenario.planner.wheel_nodes,
         rail_nodes: scenario.planner.rail_nodes,
+        wheel_positions: scenario.planner.wheel_positions,
     }
 }
 

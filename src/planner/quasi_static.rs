@@ -123,8 +123,25 @@ impl<'a> QuasiStaticCore<'a> {
         allow_settling: bool,
         start: Option<&WarmStart>,
     ) -> Result<CellLoads, EvolutionError> {
+        self.loads_on_geometry(wheels, wheels, rails, case, allow_settling, start)
+    }
+
+    /// [`Self::loads`] with the contact geometry of `geometry` (fleet order) and the wear
+    /// placed on the nodes of `wheels`: a wheel trajectory keeps a wheelset's contact table
+    /// while its profiles have moved by less than a fraction of the step's depth limit
+    /// ([`crate::planner::trajectory`]). Patch positions are arc lengths on the geometry
+    /// profile, which differ from those on the current one by less than that depth.
+    pub fn loads_on_geometry(
+        &mut self,
+        wheels: &[Profile],
+        geometry: &[Profile],
+        rails: &Rails,
+        case: &CurveCase,
+        allow_settling: bool,
+        start: Option<&WarmStart>,
+    ) -> Result<CellLoads, EvolutionError> {
         let axles = self.model.wheelsets.len();
-        if wheels.len() != 2 * axles {
+        if wheels.len() != 2 * axles || geometry.len() != wheels.len() {
             return Err(EvolutionError::Provider(format!(
                 "the vehicle model has {axles} wheelsets but the fleet gives {} wheels",
                 wheels.len()
@@ -134,7 +151,7 @@ impl<'a> QuasiStaticCore<'a> {
         for (p, ws) in model.wheelsets.iter_mut().enumerate() {
             for side in Side::BOTH {
                 ws.profiles[side.index()] =
-                    wheels[fleet_wheel(axles, p, side, case.leading)].clone();
+                    geometry[fleet_wheel(axles, p, side, case.leading)].clone();
             }
         }
         let settings = DynamicsSettings::new(case.speed_mps, case.friction);

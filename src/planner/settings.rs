@@ -11,6 +11,7 @@
 //!          max_wheel_km = 2000.0, max_rail_axle_passages = 200000.0 }
 //! wheel_nodes = 300                        # profile points after each update
 //! rail_nodes = 300
+//! wheel_positions = "each"                 # or "vehicle_mean" (one profile per vehicle)
 //!
 //! [planner.friction]                       # friction collective, one state per sample
 //! values = [0.25, 0.30, 0.40]
@@ -29,6 +30,10 @@
 //!   multiplier with median 1 and the given standard deviation of its logarithm. Since every
 //!   load is linear in it, a sample with factor κ follows the reference trajectory at
 //!   κ times its distance ([`crate::planner::trajectory`]); no extra wear evaluation.
+//! * **Wheel positions**: `each` (default) evolves every wheel position of a vehicle on its
+//!   own loads; `vehicle_mean` evolves one profile per vehicle under the mean load of all
+//!   its wheels, as seeds 000 and 002 average their wear over the vehicle's wheels (and as
+//!   `railwear simulate` does), so every position reports the same profile.
 
 use std::path::Path;
 
@@ -56,6 +61,19 @@ pub struct PlannerSpec {
     pub friction: Option<FrictionSpec>,
     #[serde(default)]
     pub wear_coefficient: Option<WearCoefficientSpec>,
+    #[serde(default)]
+    pub wheel_positions: WheelPositions,
+}
+
+/// How the wheel positions of a vehicle evolve.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum WheelPositions {
+    /// Each position on its own loads.
+    #[default]
+    Each,
+    /// One profile under the mean load of all the vehicle's wheels (seed 000 eq. 4–8).
+    VehicleMean,
 }
 
 /// `[planner.friction]`.
@@ -95,6 +113,7 @@ pub struct PlannerSettings {
     /// Friction states (coefficient, probability), probabilities summing to 1.
     pub friction: Vec<(f64, f64)>,
     pub wear_log_sd: f64,
+    pub wheel_positions: WheelPositions,
 }
 
 /// Dry wheel–rail friction of seed 001 (μ 0.3 on dry rail in its GENSYS runs) with a
@@ -190,6 +209,7 @@ impl PlannerSettings {
             rail_nodes,
             friction,
             wear_log_sd,
+            wheel_positions: spec.wheel_positions,
         })
     }
 }

@@ -16,6 +16,14 @@
 //!   averaged over the load cells with their distance shares. All wheels of a vehicle are
 //!   turned together (see [`crate::planner::sample`]), so they share their distance since
 //!   turning and one trajectory serves all the vehicles of a type.
+//! * **Contact geometry kept while it is close**: a wheelset's contact table (half the cost
+//!   of a step) is rebuilt only once one of its wheels has moved by the step's depth limit
+//!   ([`GEOMETRY_REFRESH_FRACTION`]) since the table's profiles, instead of after every step.
+//!   Inside a step every profile is held fixed over a removal of up to that limit (seed 000
+//!   eq. 8), so a geometry older by less than the limit is within the error the step strategy
+//!   already accepts; the wear is still placed on the current profile's nodes and the
+//!   measures are those of the current profile. The wheel that sizes the step moves by the
+//!   whole limit and is refreshed after every step.
 //! * **Rails**: both rails of the representative curve evolve together under the fleet's
 //!   initial wheels (seed 003 §7, the rails see the class mix of the traffic), one rail
 //!   trajectory per distinct curve.
@@ -23,8 +31,10 @@
 //!   to stderr (distance, evaluations, reused solves) — to see where a long forecast spends
 //!   its time.
 
+use crate::contact::ProfileId;
 use crate::planner::quasi_static::{CellLoads, CurveCase, QuasiStaticCore};
 use crate::planner::record::ProfileGrid;
+use crate::planner::settings::WheelPositions;
 use crate::profile::measures::{radius_loss, rail_wear, wheel_measures};
 use crate::profile::Profile;
 use crate::vehicle::setup::Rails;
@@ -78,11 +88,18 @@ pub struct StepSettings {
     pub smoothing: Smoothing,
     pub wheel_nodes: usize,
     pub rail_nodes: usize,
+    pub wheel_positions: WheelPositions,
 }
 
 /// Radius from which a cell whose steady curving finds no equilibrium is taken as unworn, m
 /// (the 400 m edge of the curve bands: a tram wheelset's flange is far from the rail there).
 pub const UNWORN_IF_UNSOLVED_RADIUS_M: f64 = 400.0;
+
+/// Fraction of the step's depth limit a wheel may move before its wheelset's contact table is
+/// rebuilt. The drift is checked after every step, so a table in use is always older than
+/// its wheel's current profile by less than this fraction of the limit: with 1, by less than
+/// the removal over which the adaptive strategy holds every profile fixed inside one step.
+pub const GEOMETRY_REFRESH_FRACTION: f64 = 1.0;
 
 /// Largest number of steps of one trajectory (a guard against a step strategy far too fine).
 pub const MAX_STEPS: usize = 5000;
@@ -96,6 +113,10 @@ pub struct WheelTrajectory<'a> {
     initial: Vec<Profile>,
     settings: StepSettings,
     pub steps: Vec<WheelStep>,
+    /// Per wheel: the profile its wheelset's contact table was built on, and the largest depth
+    /// removed from the wheel since (sum of its steps' peak depths, m).
+    geometry: Vec<Profile>,
+    drift_m: Vec<f64>,
     /// Set when the trajectory cannot go on (and from where).
     pub failure: Option<String>,
     /// The state no longer changes (no wear in any cell).
@@ -115,6 +136,7 @@ pub struct WheelTrajectory<'a> {
 fn cell_loads(
     core: &mut QuasiStaticCore,
     wheels: &[Profile],
+    geometry: &[Profile],
     rails: &Rails,
     case: &CurveCase,
     last_good: &mut Option<CellLoads>,
@@ -123,7 +145,7 @@ fn cell_loads(
 ) -> Result<CellLoads, String> {
     let describe = |e: crate::wear::EvolutionError| format!("{e} (curve R {:.0} m)", case.radius_m);
     let start = last_good.as_ref().and_then(|l| l.warm.clone());
-    match core.loads(wheels, rails, case, false, start.as_ref()) {
+    match core.loads_on_geometry(wheels, geometry, rails, case, false, start.as_ref()) {
         Ok(l) => {
             *last_good = Some(l.clone());
             Ok(l)
@@ -149,7 +171,7 @@ fn cell_loads(
                     Err(describe(e))
                 }
             }
-            None => match core.loads(wheels, rails, case, true, None) {
+            None => match core.loads_on_geometry(wheels, geometry, rails, case, true, None) {
                 Ok(l) => {
                     *last_good = Some(l.clone());
                     Ok(l)
@@ -167,6 +189,15 @@ fn cell_loads(
             },
         },
     }
+}
+
+/// The mean of a vehicle's wheel loads, for every wheel (`wheel_positions = "vehicle_mean"`;
+/// the wheels share one profile, so their loads lie on the same nodes).
+fn vehicle_mean(loads: &[WearLoad]) -> Result<Vec<WearLoad>, String> {
+    let weighted: Vec<(&WearLoad, f64)> = loads.iter().map(|l| (l, 1.0)).collect();
+    let mean = WearLoad::weighted_average(&weighted)
+        .ok_or_else(|| "no wheel loads to average".to_string())?;
+    Ok(vec![mean; loads.len()])
 }
 
 fn wheel_state(profile: &Profile, initial: &Profile) -> Result<WheelState, String> {
@@ -193,12 +224,23 @@ impl<'a> WheelTrajectory<'a> {
             .map(|p| p.resampled(settings.wheel_nodes))
             .collect::<Result<Vec<_>, _>>()
             .map_err(|e| format!("initial wheel profile: {e}"))?;
+        if settings.wheel_positions == WheelPositions::VehicleMean
+            && initial.iter().any(|p| p != &initial[0])
+        {
+            return Err(
+                "wheel_positions = \"vehicle_mean\" needs every wheel of a vehicle on one \
+                 initial profile"
+                    .to_string(),
+            );
+        }
         let measures = initial
             .iter()
             .map(|p| wheel_state(p, p))
             .collect::<Result<Vec<_>, _>>()?;
         let depths = grids.iter().map(|g| vec![0.0; g.len()]).collect();
         let last_good = vec![None; cells.len()];
+        let geometry = initial.clone();
+        let drift_m = vec![0.0; initial.len()];
         let first = WheelStep {
             distance_m: 0.0,
             profiles: initial.clone(),
@@ -212,6 +254,8 @@ impl<'a> WheelTrajectory<'a> {
             initial,
             settings,
             steps: vec![first],
+            geometry,
+            drift_m,
             failure: None,
             stationary: false,
             evaluations: 0,
@@ -231,6 +275,7 @@ impl<'a> WheelTrajectory<'a> {
             let loads = cell_loads(
                 &mut self.core,
                 wheels,
+                &self.geometry,
                 &cell.rails,
                 &cell.case,
                 &mut self.last_good[c],
@@ -250,7 +295,11 @@ impl<'a> WheelTrajectory<'a> {
                     .for_each(|(a, b)| a.add_scaled(b, cell.share)),
             }
         }
-        total.ok_or_else(|| "no load cells".to_string())
+        let total = total.ok_or_else(|| "no load cells".to_string())?;
+        Ok(match self.settings.wheel_positions {
+            WheelPositions::Each => total,
+            WheelPositions::VehicleMean => vehicle_mean(&total)?,
+        })
     }
 
     /// Extends the trajectory until it covers reference distance `target_m` (or fails).
@@ -340,10 +389,37 @@ impl<'a> WheelTrajectory<'a> {
                     * 1e3,
             );
         }
+        self.refresh_geometry(&loads, step_m, &next.profiles);
         self.steps.push(next);
-        // Tables of the previous state are never asked for again.
-        self.core.cache.clear();
         Ok(())
+    }
+
+    /// Adds the step's peak depths to each wheel's drift and moves the geometry of every
+    /// wheelset with a wheel past [`GEOMETRY_REFRESH_FRACTION`] of the depth limit to its
+    /// current profiles; tables of profiles no longer used are dropped.
+    fn refresh_geometry(&mut self, loads: &[WearLoad], step_m: f64, current: &[Profile]) {
+        let limit_m = match self.settings.step {
+            StepStrategy::Adaptive { wheel_depth_mm, .. } => {
+                GEOMETRY_REFRESH_FRACTION * wheel_depth_mm * 1e-3
+            }
+            // No depth limit to stay within: every step gets its own geometry.
+            StepStrategy::Constant { .. } => 0.0,
+        };
+        for (drift, load) in self.drift_m.iter_mut().zip(loads) {
+            *drift += load.max_depth() * step_m;
+        }
+        // Fleet order: wheels 2a and 2a + 1 are the two wheels of axle a.
+        for axle in 0..current.len() / 2 {
+            let wheels = 2 * axle..2 * axle + 2;
+            if self.drift_m[wheels.clone()].iter().any(|&d| d >= limit_m) {
+                for w in wheels {
+                    self.geometry[w] = current[w].clone();
+                    self.drift_m[w] = 0.0;
+                }
+            }
+        }
+        let ids: Vec<ProfileId> = self.geometry.iter().map(ProfileId::of).collect();
+        self.core.cache.retain_wheels(&ids);
     }
 
     /// Depths and measures of wheel `w` at reference distance `x_m` (interpolated), or the
@@ -564,6 +640,7 @@ impl<'a> RailTrajectory<'a> {
                 }
                 let loads = cell_loads(
                     &mut t.core,
+                    &t.wheels,
                     &t.wheels,
                     &rails,
                     case,

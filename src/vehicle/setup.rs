@@ -83,6 +83,12 @@ impl TableCache {
         self.tables.clear();
     }
 
+    /// Forgets every table built on a wheel profile other than `wheels`.
+    pub fn retain_wheels(&mut self, wheels: &[ProfileId]) {
+        self.tables
+            .retain(|key, _| key.wheels.iter().all(|w| wheels.contains(w)));
+    }
+
     pub fn len(&self) -> usize {
         self.tables.len()
     }

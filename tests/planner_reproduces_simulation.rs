@@ -1,0 +1,207 @@
+//! With every stochastic input fixed, the planner reproduces the deterministic single-section
+//! wear simulation (issue 8).
+//!
+//! The scenario (`tests/data/planner_exact/`) is a ring of three left arcs of R 300 m, 60 mm
+//! cant, 60 km/h, run by one Manchester coach with end 1 leading: one friction state, no
+//! wear-coefficient spread, a deterministic route, one profile per vehicle
+//! (`wheel_positions = "vehicle_mean"`, as the simulation evolves one profile on every
+//! wheel) and steps limited by depth only. Its counterpart is the wear module's own evolution
+//! driver (`wear::evolve_wheel`, the loop `railwear simulate` runs) on that one curve, with
+//! the steady-curving loads of the vehicle with the evolving profile on every wheel,
+//! warm-started from the previous state as the planner's cells are.
+//!
+//! What the planner adds on top — load cells and shares from the network and a sampled
+//! operation, the shared reference trajectory, each sample's distance from its history, the
+//! linear reading between steps, the observations per snapshot — must leave the result
+//! unchanged. Tolerance 1e-9 m on Sd, Sh, qR and on the depth at every grid point (1/50 000
+//! of one step's 0.05 mm): the planner's cell carries the length-weighted mean curvature and
+//! speed of the ring's arcs, equal to the section's to within rounding, and the two paths
+//! otherwise run the same arithmetic.
+
+use std::path::{Path, PathBuf};
+
+use railwear::contact::Side;
+use railwear::operation::LeadingEnd;
+use railwear::planner::engine::{plan, PlanOptions};
+use railwear::planner::quasi_static::{CellLoads, CurveCase, QuasiStaticCore};
+use railwear::planner::record::{ProfileGrid, SampleOutcome};
+use railwear::planner::Shard;
+use railwear::profile::io::{read_profile, ReadOptions};
+use railwear::profile::measures::wheel_measures;
+use railwear::profile::{Profile, ProfileKind};
+use railwear::scenario::Scenario;
+use railwear::vehicle::setup::Rails;
+use railwear::vehicle::VehicleModel;
+use railwear::wear::{
+    evolve_wheel, EvolutionError, EvolutionSettings, PairLoads, Smoothing, WearLoad,
+    WearLoadProvider,
+};
+
+fn root(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
+}
+
+fn read(rel: &str, kind: ProfileKind) -> Profile {
+    let options = ReadOptions {
+        kind: Some(kind),
+        ..Default::default()
+    };
+    read_profile(&root(rel), options).unwrap().profile
+}
+
+/// Steady curving of the coach on the ring's curve with one profile on every wheel: the
+/// mean wheel load, and the load of the rail under the outer (right) wheels.
+struct SteadyCurve<'a> {
+    core: QuasiStaticCore<'a>,
+    rails: Rails,
+    case: CurveCase,
+    axles: usize,
+    last: Option<CellLoads>,
+}
+
+impl WearLoadProvider for SteadyCurve<'_> {
+    fn loads(&mut self, wheel: &Profile, _rail: &Profile) -> Result<PairLoads, EvolutionError> {
+        let wheels = vec![wheel.clone(); 2 * self.axles];
+        let warm = self.last.as_ref().and_then(|l| l.warm.clone());
+        let loads = match self
+            .core
+            .loads(&wheels, &self.rails, &self.case, false, warm.as_ref())
+        {
+            Ok(l) => l,
+            Err(_) if warm.is_none() => {
+                self.core
+                    .loads(&wheels, &self.rails, &self.case, true, None)?
+            }
+            // A stalled warm start: the loads of the previous state, as the planner's
+            // cells do (the profiles are one step apart).
+            Err(_) => self.last.clone().expect("a warm start has a previous state"),
+        };
+        let weighted: Vec<(&WearLoad, f64)> = loads.wheels.iter().map(|l| (l, 1.0)).collect();
+        let wheel = WearLoad::weighted_average(&weighted).ok_or(EvolutionError::NoWear)?;
+        let rail = loads.rails[Side::Right.index()].clone();
+        self.last = Some(loads);
+        Ok(PairLoads { wheel, rail })
+    }
+}
+
+fn lerp(a: f64, b: f64, f: f64) -> f64 {
+    a + (b - a) * f
+}
+
+#[test]
+fn the_planner_reproduces_the_single_section_simulation_with_inputs_fixed() {
+    let scenario = Scenario::load(&root("tests/data/planner_exact/scenario.toml")).unwrap();
+    let options = PlanOptions {
+        samples: 1,
+        seed: 11,
+        threads: Some(1),
+        shard: Shard::WHOLE,
+        max_minutes: None,
+        progress: false,
+    };
+    let result = plan(&scenario, &options).unwrap();
+    let record = &result.records[0];
+    assert_eq!(record.inputs.wear_factor, 1.0);
+    let out = match &record.outcome {
+        SampleOutcome::Done(o) => o,
+        SampleOutcome::Failed(f) => panic!("the sample failed: {f:?}"),
+    };
+
+    // The deterministic simulation of the ring's curve.
+    let settings = &scenario.planner;
+    let model = VehicleModel::load(&root("fleets/vehicles/manchester.toml")).unwrap();
+    let rail = read("networks/rails/uic60_1in40.csv", ProfileKind::Rail);
+    let wheel = read("fleets/wheels/s1002.csv", ProfileKind::Wheel)
+        .resampled(settings.wheel_nodes)
+        .unwrap();
+    let rails = Rails {
+        profiles: [rail.clone(), rail.clone()],
+        gauge_m: scenario.network.section(0).geometry.nominal_gauge_m(),
+        inclination: Rails::standard().inclination,
+    };
+    let mut provider = SteadyCurve {
+        core: QuasiStaticCore::new(&model, settings.wear_law),
+        rails,
+        case: CurveCase {
+            radius_m: 300.0,
+            cant_m: 0.060,
+            speed_mps: 60.0 / 3.6,
+            leading: LeadingEnd::One,
+            friction: 0.35,
+        },
+        axles: model.wheelsets.len(),
+        last: None,
+    };
+    let reached = out
+        .wheel_measures
+        .iter()
+        .map(|m| m.distance_since_turning_m)
+        .fold(0.0, f64::max);
+    assert!(reached > 2000e3, "the coach ran {} km", reached / 1e3);
+    let evolution = EvolutionSettings {
+        step: settings.step,
+        smoothing: Smoothing::default(),
+        wheel_nodes: settings.wheel_nodes,
+        rail_nodes: settings.rail_nodes,
+        max_steps: 10_000,
+    };
+    // Beyond the planner's last reading, so that no step of the compared range is cut short
+    // by the end of the run.
+    let snapshots = evolve_wheel(&mut provider, &wheel, &rail, 2.0 * reached, &evolution).unwrap();
+    assert!(snapshots.len() > 5, "{} steps only", snapshots.len());
+
+    let measures: Vec<_> = snapshots
+        .iter()
+        .map(|s| wheel_measures(&s.profile).unwrap())
+        .collect();
+    let locate = |x: f64| {
+        let i = snapshots.partition_point(|s| s.amount <= x).saturating_sub(1);
+        let f = (x - snapshots[i].amount) / (snapshots[i + 1].amount - snapshots[i].amount);
+        (i, f)
+    };
+    let mut worst = 0.0_f64;
+    for m in &out.wheel_measures {
+        let (i, f) = locate(m.distance_since_turning_m);
+        let (a, b) = (&measures[i], &measures[i + 1]);
+        for (planner, direct) in [
+            (m.sd_m, lerp(a.flange_thickness, b.flange_thickness, f)),
+            (m.sh_m, lerp(a.flange_height, b.flange_height, f)),
+            (m.qr_m, lerp(a.qr, b.qr, f)),
+        ] {
+            worst = worst.max((planner - direct).abs());
+        }
+    }
+    assert!(worst < 1e-9, "measures differ by {worst:e} m");
+    let last = out.wheel_measures.iter().map(|m| m.sd_m).fold(f64::INFINITY, f64::min);
+    assert!(
+        last < measures[0].flange_thickness - 1e-5,
+        "the flange must wear: Sd {last} m"
+    );
+
+    // Depth at every grid point of every wheel class and snapshot.
+    let mut worst_depth = 0.0_f64;
+    let mut compared = 0;
+    for obs in &out.wheel_profiles {
+        let grid: &ProfileGrid = &result.layout.wheel_classes[obs.class].grid;
+        let distance = out
+            .wheel_measures
+            .iter()
+            .find(|m| m.vehicle == obs.vehicle && m.class == obs.class && m.snapshot == obs.snapshot)
+            .unwrap()
+            .distance_since_turning_m;
+        let (i, f) = locate(distance);
+        let a = grid.depths_of(&snapshots[i].profile);
+        let b = grid.depths_of(&snapshots[i + 1].profile);
+        for (k, d) in obs.depth_m.iter().enumerate() {
+            worst_depth = worst_depth.max((d - lerp(a[k], b[k], f)).abs());
+            compared += 1;
+        }
+    }
+    assert!(compared > 0);
+    eprintln!(
+        "planner against the simulation: {} steps, measures within {worst:e} m, \
+         {compared} depths within {worst_depth:e} m",
+        snapshots.len() - 1
+    );
+    assert!(worst_depth < 1e-9, "depths differ by {worst_depth:e} m");
+}
