@@ -7,8 +7,8 @@
 //! (`wheel_positions = "vehicle_mean"`, as the simulation evolves one profile on every
 //! wheel) and steps limited by depth only. Its counterpart is the wear module's own evolution
 //! driver (`wear::evolve_wheel`, the loop `railwear simulate` runs) on that one curve, with
-//! the steady-curving loads of the vehicle with the evolving profile on every wheel,
-//! warm-started from the previous state as the planner's cells are.
+//! the steady-curving loads of the vehicle (at its type's mean payload) with the evolving
+//! profile on every wheel, warm-started from the previous state as the planner's cells are.
 //!
 //! What the planner adds on top — load cells and shares from the network and a sampled
 //! operation, the shared reference trajectory, each sample's distance from its history, the
@@ -23,7 +23,9 @@ use std::path::{Path, PathBuf};
 use railwear::contact::Side;
 use railwear::operation::LeadingEnd;
 use railwear::planner::engine::{plan, PlanOptions};
-use railwear::planner::quasi_static::{CellLoads, CurveCase, QuasiStaticCore};
+use railwear::planner::quasi_static::{
+    model_at_mean_payload, CellLoads, CurveCase, QuasiStaticCore,
+};
 use railwear::planner::record::{ProfileGrid, SampleOutcome};
 use railwear::planner::Shard;
 use railwear::profile::io::{read_profile, ReadOptions};
@@ -74,7 +76,10 @@ impl WearLoadProvider for SteadyCurve<'_> {
             }
             // A stalled warm start: the loads of the previous state, as the planner's
             // cells do (the profiles are one step apart).
-            Err(_) => self.last.clone().expect("a warm start has a previous state"),
+            Err(_) => self
+                .last
+                .clone()
+                .expect("a warm start has a previous state"),
         };
         let weighted: Vec<(&WearLoad, f64)> = loads.wheels.iter().map(|l| (l, 1.0)).collect();
         let wheel = WearLoad::weighted_average(&weighted).ok_or(EvolutionError::NoWear)?;
@@ -109,7 +114,9 @@ fn the_planner_reproduces_the_single_section_simulation_with_inputs_fixed() {
 
     // The deterministic simulation of the ring's curve.
     let settings = &scenario.planner;
-    let model = VehicleModel::load(&root("fleets/vehicles/manchester.toml")).unwrap();
+    // The coach at its type's mean payload, the planner's load state.
+    let empty = VehicleModel::load(&root("fleets/vehicles/manchester.toml")).unwrap();
+    let model = model_at_mean_payload(&empty, &scenario.fleet.vehicle_types[0]).unwrap();
     let rail = read("networks/rails/uic60_1in40.csv", ProfileKind::Rail);
     let wheel = read("fleets/wheels/s1002.csv", ProfileKind::Wheel)
         .resampled(settings.wheel_nodes)
@@ -155,7 +162,9 @@ fn the_planner_reproduces_the_single_section_simulation_with_inputs_fixed() {
         .map(|s| wheel_measures(&s.profile).unwrap())
         .collect();
     let locate = |x: f64| {
-        let i = snapshots.partition_point(|s| s.amount <= x).saturating_sub(1);
+        let i = snapshots
+            .partition_point(|s| s.amount <= x)
+            .saturating_sub(1);
         let f = (x - snapshots[i].amount) / (snapshots[i + 1].amount - snapshots[i].amount);
         (i, f)
     };
@@ -172,7 +181,11 @@ fn the_planner_reproduces_the_single_section_simulation_with_inputs_fixed() {
         }
     }
     assert!(worst < 1e-9, "measures differ by {worst:e} m");
-    let last = out.wheel_measures.iter().map(|m| m.sd_m).fold(f64::INFINITY, f64::min);
+    let last = out
+        .wheel_measures
+        .iter()
+        .map(|m| m.sd_m)
+        .fold(f64::INFINITY, f64::min);
     assert!(
         last < measures[0].flange_thickness - 1e-5,
         "the flange must wear: Sd {last} m"
@@ -186,7 +199,9 @@ fn the_planner_reproduces_the_single_section_simulation_with_inputs_fixed() {
         let distance = out
             .wheel_measures
             .iter()
-            .find(|m| m.vehicle == obs.vehicle && m.class == obs.class && m.snapshot == obs.snapshot)
+            .find(|m| {
+                m.vehicle == obs.vehicle && m.class == obs.class && m.snapshot == obs.snapshot
+            })
             .unwrap()
             .distance_since_turning_m;
         let (i, f) = locate(distance);

@@ -48,6 +48,28 @@ fn bundled_vehicles_load_with_their_axle_loads() {
     assert!((a32.total_mass_kg() - 37_600.0).abs() < 200.0);
 }
 
+/// A payload on the carbody: the axle loads grow by its weight in total (vertical force
+/// equilibrium) and, on the symmetric Manchester coach, by a quarter of it on each axle; the
+/// Sirio's articulated carbodies share it in proportion to their masses, and the total still
+/// closes. A negative payload is refused.
+#[test]
+fn a_payload_adds_its_weight_to_the_axle_loads() {
+    const G: f64 = 9.80665; // standard gravity, m/s²
+    let coach = VehicleModel::load(&manchester_file()).unwrap();
+    let loaded = coach.with_payload(6000.0).unwrap();
+    assert!((loaded.total_mass_kg() - coach.total_mass_kg() - 6000.0).abs() < 1e-9);
+    for (q0, q1) in coach.axle_loads_n().iter().zip(loaded.axle_loads_n()) {
+        assert!((q1 - q0 - 6000.0 * G / 4.0).abs() < 1e-6, "{q0} -> {q1}");
+    }
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("fleets/vehicles/sirio.toml");
+    let tram = VehicleModel::load(&path).unwrap();
+    let loaded = tram.with_payload(6000.0).unwrap();
+    let gained: f64 =
+        loaded.axle_loads_n().iter().sum::<f64>() - tram.axle_loads_n().iter().sum::<f64>();
+    assert!((gained / G - 6000.0).abs() < 1e-6, "{gained}");
+    assert!(coach.with_payload(-1.0).is_none());
+}
+
 #[test]
 fn a_missing_mass_is_named() {
     let text = manchester_text().replacen("mass_kg = 2615.0", "", 1);

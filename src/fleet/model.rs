@@ -49,7 +49,12 @@ pub struct VehicleType {
 impl VehicleType {
     /// Mean gross mass, kg.
     pub fn mean_mass_kg(&self) -> f64 {
-        self.tare_kg + self.payload.max_payload_kg * self.payload.load_factor.mean()
+        self.tare_kg + self.mean_payload_kg()
+    }
+
+    /// Mean payload (rated payload × mean load factor), kg.
+    pub fn mean_payload_kg(&self) -> f64 {
+        self.payload.max_payload_kg * self.payload.load_factor.mean()
     }
 }
 

@@ -23,13 +23,14 @@ use crate::fleet::InitialProfile;
 use crate::network::{Direction, RailSide, TrackUse};
 use crate::operation::{LeadingEnd, SampleSettings};
 use crate::planner::cells::{rail_cells, travel_rails, wheel_cells, RailCell, REFERENCE_SAMPLE};
-use crate::planner::quasi_static::{CurveCase, QuasiStaticCore};
+use crate::planner::prewarm::prewarm;
+use crate::planner::quasi_static::{model_at_mean_payload, CurveCase, QuasiStaticCore};
 use crate::planner::record::{
     CacheStats, PlanLayout, PlanResult, ProfileGrid, RailInfo, SampleRecord, VehicleInfo,
     WheelClassInfo,
 };
 use crate::planner::sample::{run_sample, SampleContext, Trajectories};
-use crate::planner::settings::WheelPositions;
+use crate::planner::settings::{StepDepth, WheelPositions};
 use crate::planner::shard::Shard;
 use crate::planner::trajectory::{
     RailTraffic, RailTrajectory, StepSettings, WeightedCell, WheelTrajectory,
@@ -185,6 +186,10 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
                 fleet_axles: vt.axles,
             });
         }
+        let m = model_at_mean_payload(&m, vt).map_err(|message| PlannerError::Input {
+            file: fleet.source.clone(),
+            message,
+        })?;
         models.push(m);
     }
     // Initial wheel sets, their grids, and the wheel position classes.
@@ -416,6 +421,13 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
             ("wear law".into(), format!("{:?}", p.wear_law)),
             ("step".into(), format!("{:?}", p.step)),
             (
+                "step depth".into(),
+                match p.step_depth {
+                    StepDepth::Raw => "the wear load's largest depth as computed".into(),
+                    StepDepth::Smoothed => "the largest depth removed after smoothing".into(),
+                },
+            ),
+            (
                 "profile nodes (wheel, rail)".into(),
                 format!("{}, {}", p.wheel_nodes, p.rail_nodes),
             ),
@@ -432,7 +444,7 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
             (
                 "contact geometry".into(),
                 format!(
-                    "a wheelset's table is rebuilt once a wheel has moved {} of the step's \
+                    "a wheelset's table is rebuilt once a wheel has moved {} × the step's \
                      depth limit",
                     crate::planner::trajectory::GEOMETRY_REFRESH_FRACTION
                 ),
@@ -521,6 +533,7 @@ fn step_settings(scenario: &Scenario) -> StepSettings {
         wheel_nodes: scenario.planner.wheel_nodes,
         rail_nodes: scenario.planner.rail_nodes,
         wheel_positions: scenario.planner.wheel_positions,
+        step_depth: scenario.planner.step_depth,
     }
 }
 
@@ -673,6 +686,20 @@ pub fn plan_policies(
         .collect();
     let bar = progress_bar(options.progress, (indices.len() * policies.len()) as u64);
     let deadline = options.max_minutes.map(|m| m * 60.0);
+    // With a time limit the samples extend the trajectories themselves, so that the limit
+    // is checked between samples.
+    // Every policy has the fleet's limits; the first one's serve as the estimate.
+    if let (None, Some(policy)) = (deadline, policies.first()) {
+        let tick = |done: usize, total: usize| {
+            bar.set_message(format!("reference trajectories {done}/{total}"));
+            bar.tick();
+        };
+        let warm = || prewarm(&scenario, &trajectories, &indices, policy, &tick);
+        match &pool {
+            Some(p) => p.install(warm),
+            None => warm(),
+        }
+    }
     let mut results = Vec::with_capacity(policies.len());
     for policy in policies {
         let ctx = SampleContext {
@@ -765,7 +792,7 @@ fn progress_bar(show: bool, len: u64) -> indicatif::ProgressBar {
     }
     let bar = indicatif::ProgressBar::new(len);
     if let Ok(style) = indicatif::ProgressStyle::with_template(
-        "{spinner} samples {pos}/{len} [{elapsed_precise} elapsed, ETA {eta}] {wide_bar}",
+        "{spinner} samples {pos}/{len} [{elapsed_precise} elapsed, ETA {eta}] {wide_bar} {msg}",
     ) {
         bar.set_style(style);
     }

@@ -22,6 +22,7 @@ pub mod aggregate;
 pub mod cells;
 pub mod engine;
 pub mod partial;
+pub mod prewarm;
 pub mod quasi_static;
 pub mod record;
 pub mod sample;

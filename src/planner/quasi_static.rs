@@ -5,12 +5,15 @@
 //! depth per metre run and each rail's depth per axle passage (seed 000 eq. 4–6 for a run
 //! whose every sample is the same steady state).
 //!
+//! The vehicle carries its type's mean payload ([`model_at_mean_payload`]).
+//!
 //! Wheel order is the fleet's (axle 1 side a, axle 1 side b, axle 2 …). The vehicle model's
 //! wheelset 0 is the front one when end 1 leads; with end 2 leading the same model runs
 //! with the axles in reverse order and side b on the left of travel (a fore–aft symmetric
 //! vehicle, as bidirectional trams are; stated in the planner's summary).
 
 use crate::contact::Side;
+use crate::fleet::VehicleType;
 use crate::operation::LeadingEnd;
 use crate::profile::Profile;
 use crate::simulate::{wear_fastsim_options, LocalPatchModel, PatchWear};
@@ -38,6 +41,25 @@ pub const ACCEPTED_RESIDUAL: f64 = 5e-3;
 /// building 241 instead of 401 nodes cuts the table time of every wear step by 40 %. A
 /// wheelset pushed beyond it has climbed its flange and is an error.
 pub const PLANNER_TABLE_HALF_RANGE_M: f64 = 0.012;
+
+/// The vehicle model of a fleet type at its mean payload ([`VehicleType::mean_payload_kg`]),
+/// the load state of the planner's wear loads: the dynamics file describes the empty
+/// vehicle, and the wear of a tram or coach in service is that of its passengers' load too.
+/// (One mean state, not a sampled one: a payload per sample would multiply the reference
+/// trajectories, and the operation's payload draws average out over a day's runs.)
+pub fn model_at_mean_payload(
+    model: &VehicleModel,
+    vehicle_type: &VehicleType,
+) -> Result<VehicleModel, String> {
+    let payload = vehicle_type.mean_payload_kg();
+    model.with_payload(payload).ok_or_else(|| {
+        format!(
+            "vehicle type {}: cannot add its mean payload of {payload:.0} kg to the model \
+             (no carbody mass)",
+            vehicle_type.id
+        )
+    })
+}
 
 /// Wear loads of one cell.
 #[derive(Debug, Clone, PartialEq)]

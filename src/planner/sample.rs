@@ -116,13 +116,13 @@ pub fn run_sample(ctx: &SampleContext, sample: u32) -> SampleRecord {
 }
 
 /// Daily distance of every vehicle, and daily axle passages and tonnes per track.
-struct DailyTraffic {
-    vehicle_m: Vec<Vec<f64>>,
+pub(crate) struct DailyTraffic {
+    pub vehicle_m: Vec<Vec<f64>>,
     /// [section * 3 + track][day]: (axle passages, tonnes).
-    track: Vec<Vec<(f64, f64)>>,
+    pub track: Vec<Vec<(f64, f64)>>,
 }
 
-fn daily_traffic(
+pub(crate) fn daily_traffic(
     s: &Scenario,
     histories: &[crate::operation::VehicleHistory],
     days: usize,

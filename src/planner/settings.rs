@@ -12,6 +12,7 @@
 //! wheel_nodes = 300                        # profile points after each update
 //! rail_nodes = 300
 //! wheel_positions = "each"                 # or "vehicle_mean" (one profile per vehicle)
+//! step_depth = "raw"                       # or "smoothed": what the depth limit bounds
 //!
 //! [planner.friction]                       # friction collective, one state per sample
 //! values = [0.25, 0.30, 0.40]
@@ -34,6 +35,12 @@
 //!   own loads; `vehicle_mean` evolves one profile per vehicle under the mean load of all
 //!   its wheels, as seeds 000 and 002 average their wear over the vehicle's wheels (and as
 //!   `railwear simulate` does), so every position reports the same profile.
+//! * **Step depth**: `raw` (default) sizes each step on the largest depth of the wear load as
+//!   computed (seed 000 eq. 8 and 10, seed 002 §5); `smoothed` on the largest depth the
+//!   update removes after its smoothing. They differ where a contact band is narrower than
+//!   the smoothing window — a rail's gauge corner under flange contact, whose raw peak can be
+//!   several times the depth actually removed — and there `smoothed` bounds what the profile
+//!   changes by per step, with fewer steps.
 
 use std::path::Path;
 
@@ -63,6 +70,19 @@ pub struct PlannerSpec {
     pub wear_coefficient: Option<WearCoefficientSpec>,
     #[serde(default)]
     pub wheel_positions: WheelPositions,
+    #[serde(default)]
+    pub step_depth: StepDepth,
+}
+
+/// Which depth of a wear load the step's depth limit bounds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum StepDepth {
+    /// The load as computed (seeds 000 and 002).
+    #[default]
+    Raw,
+    /// The load after the update's smoothing: the depth the profile loses.
+    Smoothed,
 }
 
 /// How the wheel positions of a vehicle evolve.
@@ -114,6 +134,7 @@ pub struct PlannerSettings {
     pub friction: Vec<(f64, f64)>,
     pub wear_log_sd: f64,
     pub wheel_positions: WheelPositions,
+    pub step_depth: StepDepth,
 }
 
 /// Dry wheel–rail friction of seed 001 (μ 0.3 on dry rail in its GENSYS runs) with a
@@ -210,6 +231,7 @@ impl PlannerSettings {
             friction,
             wear_log_sd,
             wheel_positions: spec.wheel_positions,
+            step_depth: spec.step_depth,
         })
     }
 }

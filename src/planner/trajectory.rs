@@ -34,7 +34,7 @@
 use crate::contact::ProfileId;
 use crate::planner::quasi_static::{CellLoads, CurveCase, QuasiStaticCore};
 use crate::planner::record::ProfileGrid;
-use crate::planner::settings::WheelPositions;
+use crate::planner::settings::{StepDepth, WheelPositions};
 use crate::profile::measures::{radius_loss, rail_wear, wheel_measures};
 use crate::profile::Profile;
 use crate::vehicle::setup::Rails;
@@ -89,6 +89,33 @@ pub struct StepSettings {
     pub wheel_nodes: usize,
     pub rail_nodes: usize,
     pub wheel_positions: WheelPositions,
+    pub step_depth: StepDepth,
+}
+
+/// The loads that size the steps (and count towards the geometry's drift): as computed
+/// (`raw`), or smoothed as the update will remove them (`smoothed`). The smoothing is linear
+/// in the depth, so a step sized on the smoothed load removes exactly the depth limit at its
+/// deepest point.
+fn sizing_loads(
+    loads: &[WearLoad],
+    profiles: &[Profile],
+    settings: &StepSettings,
+) -> Result<Vec<WearLoad>, String> {
+    match settings.step_depth {
+        StepDepth::Raw => Ok(loads.to_vec()),
+        StepDepth::Smoothed => loads
+            .iter()
+            .zip(profiles)
+            .map(|(load, profile)| {
+                let mut smoothed = load.clone();
+                settings
+                    .smoothing
+                    .apply(profile, &load.depth, &mut smoothed.depth)
+                    .map_err(|e| format!("smoothing a wear load: {e}"))?;
+                Ok(smoothed)
+            })
+            .collect(),
+    }
 }
 
 /// Radius from which a cell whose steady curving finds no equilibrium is taken as unworn, m
@@ -133,10 +160,16 @@ pub struct WheelTrajectory<'a> {
 /// Loads of one cell: a Newton solve warm-started from the cell's previous equilibrium; if
 /// it stalls, the cell's loads of the previous state (profiles one step apart). On the first
 /// state: a solve from the centred vehicle, then with the settling run.
+/// A vehicle's current wheel profiles and those its contact tables were built on.
+#[derive(Clone, Copy)]
+struct WheelProfiles<'p> {
+    current: &'p [Profile],
+    geometry: &'p [Profile],
+}
+
 fn cell_loads(
     core: &mut QuasiStaticCore,
-    wheels: &[Profile],
-    geometry: &[Profile],
+    wheels: WheelProfiles,
     rails: &Rails,
     case: &CurveCase,
     last_good: &mut Option<CellLoads>,
@@ -145,7 +178,8 @@ fn cell_loads(
 ) -> Result<CellLoads, String> {
     let describe = |e: crate::wear::EvolutionError| format!("{e} (curve R {:.0} m)", case.radius_m);
     let start = last_good.as_ref().and_then(|l| l.warm.clone());
-    match core.loads_on_geometry(wheels, geometry, rails, case, false, start.as_ref()) {
+    let WheelProfiles { current, geometry } = wheels;
+    match core.loads_on_geometry(current, geometry, rails, case, false, start.as_ref()) {
         Ok(l) => {
             *last_good = Some(l.clone());
             Ok(l)
@@ -157,7 +191,7 @@ fn cell_loads(
                 let fits = previous
                     .wheels
                     .iter()
-                    .zip(wheels)
+                    .zip(current)
                     .all(|(l, w)| l.depth.len() == w.len())
                     && previous
                         .rails
@@ -171,7 +205,7 @@ fn cell_loads(
                     Err(describe(e))
                 }
             }
-            None => match core.loads_on_geometry(wheels, geometry, rails, case, true, None) {
+            None => match core.loads_on_geometry(current, geometry, rails, case, true, None) {
                 Ok(l) => {
                     *last_good = Some(l.clone());
                     Ok(l)
@@ -181,7 +215,7 @@ fn cell_loads(
                 // (creepages ∝ 1/R), so the cell is taken as unworn and counted.
                 Err(_) if case.radius_m.abs() >= UNWORN_IF_UNSOLVED_RADIUS_M => {
                     *dropped += 1;
-                    let l = CellLoads::zero(wheels, rails);
+                    let l = CellLoads::zero(current, rails);
                     *last_good = Some(l.clone());
                     Ok(l)
                 }
@@ -274,8 +308,10 @@ impl<'a> WheelTrajectory<'a> {
             self.evaluations += 1;
             let loads = cell_loads(
                 &mut self.core,
-                wheels,
-                &self.geometry,
+                WheelProfiles {
+                    current: wheels,
+                    geometry: &self.geometry,
+                },
                 &cell.rails,
                 &cell.case,
                 &mut self.last_good[c],
@@ -329,7 +365,12 @@ impl<'a> WheelTrajectory<'a> {
             self.stationary = true;
             return Ok(());
         }
-        let step_m = loads
+        let sizing = sizing_loads(
+            &loads,
+            &self.steps.last().expect("never empty").profiles,
+            &self.settings,
+        )?;
+        let step_m = sizing
             .iter()
             .map(|l| self.settings.step.wheel_step_m(l, f64::INFINITY))
             .fold(f64::INFINITY, f64::min);
@@ -389,7 +430,7 @@ impl<'a> WheelTrajectory<'a> {
                     * 1e3,
             );
         }
-        self.refresh_geometry(&loads, step_m, &next.profiles);
+        self.refresh_geometry(&sizing, step_m, &next.profiles);
         self.steps.push(next);
         Ok(())
     }
@@ -411,7 +452,10 @@ impl<'a> WheelTrajectory<'a> {
         // Fleet order: wheels 2a and 2a + 1 are the two wheels of axle a.
         for axle in 0..current.len() / 2 {
             let wheels = 2 * axle..2 * axle + 2;
-            if self.drift_m[wheels.clone()].iter().any(|&d| d >= limit_m) {
+            // The wheel that sized the step has moved by the limit up to rounding
+            // (limit / depth × depth): it is refreshed.
+            let due = |d: f64| d >= limit_m * (1.0 - 1e-9);
+            if self.drift_m[wheels.clone()].iter().any(|&d| due(d)) {
                 for w in wheels {
                     self.geometry[w] = current[w].clone();
                     self.drift_m[w] = 0.0;
@@ -640,8 +684,10 @@ impl<'a> RailTrajectory<'a> {
                 }
                 let loads = cell_loads(
                     &mut t.core,
-                    &t.wheels,
-                    &t.wheels,
+                    WheelProfiles {
+                        current: &t.wheels,
+                        geometry: &t.wheels,
+                    },
                     &rails,
                     case,
                     &mut self.last_good[slot],
@@ -690,7 +736,12 @@ impl<'a> RailTrajectory<'a> {
             self.stationary = true;
             return Ok(());
         };
-        let step = loads
+        let sizing = sizing_loads(
+            &loads,
+            &self.steps.last().expect("never empty").profiles,
+            &self.settings,
+        )?;
+        let step = sizing
             .iter()
             .map(|l| self.settings.step.rail_step_passages(l, f64::INFINITY))
             .fold(f64::INFINITY, f64::min);

@@ -66,7 +66,7 @@ use crate::network::{Direction, Network, VirtualTrack};
 use crate::operation::LeadingEnd;
 use crate::planner::cells::{travel_rails, STRAIGHT_RADIUS_M};
 use crate::planner::engine::{rails_of, PlannerError, ProfileFiles};
-use crate::planner::quasi_static::{CurveCase, QuasiStaticCore};
+use crate::planner::quasi_static::{model_at_mean_payload, CurveCase, QuasiStaticCore};
 use crate::profile::{Profile, ProfileKind};
 use crate::scenario::Scenario;
 use crate::vehicle::setup::Rails;
@@ -762,7 +762,12 @@ fn load_model(fleet: &Fleet, index: usize) -> Result<VehicleModel, WearCheckErro
             model_axles: model.wheelsets.len(),
         });
     }
-    Ok(model)
+    model_at_mean_payload(&model, vt).map_err(|message| {
+        WearCheckError::Profile(PlannerError::Input {
+            file: fleet.source.clone(),
+            message,
+        })
+    })
 }
 
 #[cfg(test)]

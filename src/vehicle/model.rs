@@ -194,6 +194,44 @@ impl VehicleModel {
 
     /// The same vehicle with `profile` on every wheel (both sides; the internal frame mirrors
     /// it onto the right), named `name`.
+    /// The vehicle carrying `payload_kg` more: shared among its carbodies in proportion to
+    /// their masses, each carbody's inertias scaled with its mass (the payload spread like the
+    /// body's own mass — passengers standing and seated along the car; assumed), its centre
+    /// of gravity kept; the static loads are distributed again down the suspension
+    /// ([`super::statics`]). `None` for a vehicle without carbody mass or a negative payload.
+    pub fn with_payload(&self, payload_kg: f64) -> Option<Self> {
+        if !(payload_kg.is_finite() && payload_kg >= 0.0) {
+            return None;
+        }
+        let carbody_kg: f64 = self
+            .bodies
+            .iter()
+            .filter(|b| b.kind == BodyKind::Carbody)
+            .map(|b| b.mass_kg)
+            .sum();
+        if carbody_kg <= 0.0 {
+            return None;
+        }
+        let mut out = self.clone();
+        let scale = 1.0 + payload_kg / carbody_kg;
+        for body in out
+            .bodies
+            .iter_mut()
+            .filter(|b| b.kind == BodyKind::Carbody)
+        {
+            body.mass_kg *= scale;
+            body.inertia.roll *= scale;
+            body.inertia.pitch *= scale;
+            body.inertia.yaw *= scale;
+        }
+        let loads = distribute(&out.bodies, &out.connections).ok()?;
+        for (c, p) in out.connections.iter_mut().zip(&loads.preload_n) {
+            c.preload_n = *p;
+        }
+        out.body_load_n = loads.body_load_n;
+        Some(out)
+    }
+
     pub fn with_all_wheel_profiles(&self, profile: &Profile, name: &str) -> Self {
         let mut out = self.clone();
         for w in &mut out.wheelsets {
