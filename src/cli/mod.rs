@@ -97,10 +97,25 @@ impl CliError {
 impl std::fmt::Display for CliError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            CliError::User(e) => write!(f, "error: {e:#}"),
-            CliError::Internal(e) => write!(f, "internal error (please report): {e:#}"),
+            CliError::User(e) => write!(f, "error: {}", chain_text(e)),
+            CliError::Internal(e) => write!(f, "internal error (please report): {}", chain_text(e)),
         }
     }
+}
+
+/// An error and its causes, "outer: cause: …", leaving out a cause whose text the message
+/// already holds (library errors name their source in their own message, so anyhow's `{:#}`
+/// would print it once per level).
+fn chain_text(e: &anyhow::Error) -> String {
+    let mut text = e.to_string();
+    for cause in e.chain().skip(1) {
+        let cause = cause.to_string();
+        if !text.contains(&cause) {
+            text.push_str(": ");
+            text.push_str(&cause);
+        }
+    }
+    text
 }
 
 /// Library errors reach the CLI because of bad input: they are user errors.
