@@ -23,7 +23,6 @@ use crate::operation::SampleSettings;
 use crate::planner::cells::REFERENCE_SAMPLE;
 use crate::planner::sample::{daily_traffic, draw_friction, draw_wear_factor, Trajectories};
 use crate::planner::trajectory::{RailTrajectory, WheelTrajectory};
-use crate::profile::measures::WheelMeasures;
 use crate::scenario::Scenario;
 
 /// How far a wheel trajectory is extended: to `distance_m`, or `margin_m` past the first
@@ -48,12 +47,10 @@ fn extend_wheels(t: &mut WheelTrajectory, target: &WheelTarget) {
         let Some(last) = t.steps.last() else { return };
         let reached = last.distance_m;
         let breached = last.measures.iter().any(|m| {
-            let m = WheelMeasures {
-                flange_height: m.sh_m,
-                flange_thickness: m.sd_m,
-                qr: m.qr_m,
-            };
-            !target.policy.breaches(&m, target.diameter_m).is_empty()
+            !target
+                .policy
+                .breaches(&m.measures(), target.diameter_m)
+                .is_empty()
         });
         if breached {
             until = until.min(reached + target.margin_m);

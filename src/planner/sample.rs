@@ -29,7 +29,6 @@ use crate::planner::record::{
 };
 use crate::planner::seeds::{sample_rng, Purpose};
 use crate::planner::trajectory::{RailTrajectory, WheelState, WheelTrajectory};
-use crate::profile::measures::WheelMeasures;
 use crate::scenario::Scenario;
 
 /// Seconds per day.
@@ -260,14 +259,6 @@ fn ctx_class(ctx: &SampleContext, v: usize, w: usize) -> usize {
     ctx.trajectories.wheel_class[v][w]
 }
 
-fn measures_of(m: &WheelState) -> WheelMeasures {
-    WheelMeasures {
-        flange_height: m.sh_m,
-        flange_thickness: m.sd_m,
-        qr: m.qr_m,
-    }
-}
-
 /// The evening check: turns the vehicle when a wheel is due.
 fn check_and_turn(
     ctx: &SampleContext,
@@ -280,7 +271,7 @@ fn check_and_turn(
     let policy = ctx.policy;
     let mut reasons: Vec<&'static str> = Vec::new();
     for (w, m) in measures.iter().enumerate() {
-        let breaches = policy.breaches(&measures_of(m), state.diameter_m);
+        let breaches = policy.breaches(&m.measures(), state.diameter_m);
         if breaches.is_empty() {
             continue;
         }

@@ -62,6 +62,17 @@ pub struct WheelState {
     pub radius_loss_m: f64,
 }
 
+impl WheelState {
+    /// The maintenance measures the reprofiling policy checks.
+    pub fn measures(&self) -> crate::profile::measures::WheelMeasures {
+        crate::profile::measures::WheelMeasures {
+            flange_height: self.sh_m,
+            flange_thickness: self.sd_m,
+            qr: self.qr_m,
+        }
+    }
+}
+
 /// One step of a wheel trajectory.
 #[derive(Debug, Clone, PartialEq)]
 pub struct WheelStep {
