@@ -118,6 +118,8 @@ struct Prepared {
     initial_sd_m: Vec<Vec<f64>>,
     wheel_width_m: Vec<Vec<f64>>,
     wheel_class: Vec<Vec<usize>>,
+    /// The reference operation sample's histories (cell shares, pre-extension targets).
+    reference: Vec<crate::operation::VehicleHistory>,
 }
 
 /// A wheel cell with its rails loaded.
@@ -491,6 +493,7 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
         initial_sd_m,
         wheel_width_m,
         wheel_class,
+        reference: reference.histories,
     })
 }
 
@@ -694,7 +697,10 @@ pub fn plan_policies(
             bar.set_message(format!("reference trajectories {done}/{total}"));
             bar.tick();
         };
-        let warm = || prewarm(&scenario, &trajectories, &indices, policy, &tick);
+        let warm = || {
+            let reference = &prepared.reference;
+            prewarm(&scenario, &trajectories, reference, &indices, policy, &tick)
+        };
         match &pool {
             Some(p) => p.install(warm),
             None => warm(),

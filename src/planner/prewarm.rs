@@ -6,7 +6,7 @@
 //! the samples are expected to ask of it — the largest wear-coefficient factor κ of the
 //! samples in its friction state times the distance (wheels: the most-run vehicle of its
 //! start set; rails: the busiest track it represents) of the reference operation sample
-//! ([`crate::planner::cells::REFERENCE_SAMPLE`]) — by a fixed number of workers taking the
+//! ([`crate::planner::cells::REFERENCE_SAMPLE`], the one the load cells come from) — by a fixed number of workers taking the
 //! costliest trajectories first (wheels, then rails by their passages). A wheel trajectory
 //! stops earlier, one day's running (× κ) after the first state in which a wheel breaches a
 //! reprofiling limit: the vehicle is turned that evening and starts again from the initial
@@ -19,8 +19,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
 use crate::fleet::ReprofilingPolicy;
-use crate::operation::SampleSettings;
-use crate::planner::cells::REFERENCE_SAMPLE;
+use crate::operation::VehicleHistory;
 use crate::planner::sample::{daily_traffic, draw_friction, draw_wear_factor, Trajectories};
 use crate::planner::trajectory::{RailTrajectory, WheelTrajectory};
 use crate::scenario::Scenario;
@@ -99,19 +98,11 @@ fn largest_factors(s: &Scenario, samples: &[u32]) -> Vec<f64> {
 fn jobs<'t, 'a, 'p>(
     s: &Scenario,
     t: &'t Trajectories<'a>,
+    reference: &[VehicleHistory],
     samples: &[u32],
     policy: &'p ReprofilingPolicy,
 ) -> Vec<Job<'t, 'a, 'p>> {
-    let settings = SampleSettings {
-        seed: s.run.seed,
-        sample: REFERENCE_SAMPLE,
-        horizon_days: s.run.horizon_days,
-    };
-    // Without a reference history the samples extend the trajectories themselves.
-    let Ok(reference) = s.sample_operation(settings) else {
-        return Vec::new();
-    };
-    let traffic = daily_traffic(s, &reference.histories, s.run.horizon_days as usize);
+    let traffic = daily_traffic(s, reference, s.run.horizon_days as usize);
     let kappa = largest_factors(s, samples);
     let mut out = Vec::new();
     for (set, per_state) in t.wheels.iter().enumerate() {
@@ -159,16 +150,17 @@ fn jobs<'t, 'a, 'p>(
 }
 
 /// Extends the trajectories the `samples` will read under `policy`, with as many workers as
-/// the current rayon pool has threads; `done` is called after each trajectory with
-/// (done, total).
+/// the current rayon pool has threads; `reference` is the reference operation sample's
+/// histories; `done` is called after each trajectory with (done, total).
 pub fn prewarm(
     s: &Scenario,
     t: &Trajectories,
+    reference: &[VehicleHistory],
     samples: &[u32],
     policy: &ReprofilingPolicy,
     done: &(dyn Fn(usize, usize) + Sync),
 ) {
-    let jobs = jobs(s, t, samples, policy);
+    let jobs = jobs(s, t, reference, samples, policy);
     let next = AtomicUsize::new(0);
     let finished = AtomicUsize::new(0);
     // A shared queue instead of a parallel iterator: rayon's halving would hand one worker
