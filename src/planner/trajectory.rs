@@ -103,6 +103,23 @@ pub struct StepSettings {
     pub step_depth: StepDepth,
 }
 
+/// The next step of a trajectory whose state has `profiles` under `loads`: the smallest step
+/// `size` gives any of the loads that size it ([`sizing_loads`]), with those loads; `None`
+/// when no finite positive step exists (the state no longer changes).
+fn next_step(
+    loads: &[WearLoad],
+    profiles: &[Profile],
+    settings: &StepSettings,
+    size: fn(&StepStrategy, &WearLoad, f64) -> f64,
+) -> Result<Option<(f64, Vec<WearLoad>)>, String> {
+    let sizing = sizing_loads(loads, profiles, settings)?;
+    let step = sizing
+        .iter()
+        .map(|l| size(&settings.step, l, f64::INFINITY))
+        .fold(f64::INFINITY, f64::min);
+    Ok((step.is_finite() && step > 0.0).then_some((step, sizing)))
+}
+
 /// The loads that size the steps (and count towards the geometry's drift): as computed
 /// (`raw`), or smoothed as the update will remove them (`smoothed`). The smoothing is linear
 /// in the depth, so a step sized on the smoothed load removes exactly the depth limit at its
@@ -168,9 +185,6 @@ pub struct WheelTrajectory<'a> {
     scratch: UpdateScratch,
 }
 
-/// Loads of one cell: a Newton solve warm-started from the cell's previous equilibrium; if
-/// it stalls, the cell's loads of the previous state (profiles one step apart). On the first
-/// state: a solve from the centred vehicle, then with the settling run.
 /// A vehicle's current wheel profiles and those its contact tables were built on.
 #[derive(Clone, Copy)]
 struct WheelProfiles<'p> {
@@ -178,6 +192,9 @@ struct WheelProfiles<'p> {
     geometry: &'p [Profile],
 }
 
+/// Loads of one cell: a Newton solve warm-started from the cell's previous equilibrium; if
+/// it stalls, the cell's loads of the previous state (profiles one step apart). On the first
+/// state: a solve from the centred vehicle, then with the settling run.
 fn cell_loads(
     core: &mut QuasiStaticCore,
     wheels: WheelProfiles,
@@ -376,19 +393,13 @@ impl<'a> WheelTrajectory<'a> {
             self.stationary = true;
             return Ok(());
         }
-        let sizing = sizing_loads(
-            &loads,
-            &self.steps.last().expect("never empty").profiles,
-            &self.settings,
-        )?;
-        let step_m = sizing
-            .iter()
-            .map(|l| self.settings.step.wheel_step_m(l, f64::INFINITY))
-            .fold(f64::INFINITY, f64::min);
-        if !step_m.is_finite() || step_m <= 0.0 {
+        let profiles = &self.steps.last().expect("never empty").profiles;
+        let Some((step_m, sizing)) =
+            next_step(&loads, profiles, &self.settings, StepStrategy::wheel_step_m)?
+        else {
             self.stationary = true;
             return Ok(());
-        }
+        };
         let last = self.steps.last().expect("never empty");
         let mut next = WheelStep {
             distance_m: last.distance_m + step_m,
@@ -461,6 +472,7 @@ impl<'a> WheelTrajectory<'a> {
             *drift += load.max_depth() * step_m;
         }
         // Fleet order: wheels 2a and 2a + 1 are the two wheels of axle a.
+        let mut refreshed = false;
         for axle in 0..current.len() / 2 {
             let wheels = 2 * axle..2 * axle + 2;
             // The wheel that sized the step has moved by the limit up to rounding
@@ -471,10 +483,13 @@ impl<'a> WheelTrajectory<'a> {
                     self.geometry[w] = current[w].clone();
                     self.drift_m[w] = 0.0;
                 }
+                refreshed = true;
             }
         }
-        let ids: Vec<ProfileId> = self.geometry.iter().map(ProfileId::of).collect();
-        self.core.cache.retain_wheels(&ids);
+        if refreshed {
+            let ids: Vec<ProfileId> = self.geometry.iter().map(ProfileId::of).collect();
+            self.core.cache.retain_wheels(&ids);
+        }
     }
 
     /// Depths and measures of wheel `w` at reference distance `x_m` (interpolated), or the
@@ -747,19 +762,17 @@ impl<'a> RailTrajectory<'a> {
             self.stationary = true;
             return Ok(());
         };
-        let sizing = sizing_loads(
+        let profiles = &self.steps.last().expect("never empty").profiles;
+        let Some((step, _)) = next_step(
             &loads,
-            &self.steps.last().expect("never empty").profiles,
+            profiles,
             &self.settings,
-        )?;
-        let step = sizing
-            .iter()
-            .map(|l| self.settings.step.rail_step_passages(l, f64::INFINITY))
-            .fold(f64::INFINITY, f64::min);
-        if !step.is_finite() || step <= 0.0 {
+            StepStrategy::rail_step_passages,
+        )?
+        else {
             self.stationary = true;
             return Ok(());
-        }
+        };
         let last = self.steps.last().expect("never empty");
         let mut profiles = Vec::with_capacity(2);
         for (k, load) in loads.iter().enumerate() {
