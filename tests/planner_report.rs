@@ -196,6 +196,7 @@ fn record(s: u32) -> SampleRecord {
             friction_state: format!("μ {:.2}", 0.1 + 0.05 * (s % 3) as f64),
             friction: 0.1 + 0.05 * (s % 3) as f64,
             wear_factor: 0.8 + 0.02 * s as f64,
+            irregularity_realisation: None,
             mean_daily_distance_m: 380e3 + 1e3 * s as f64,
         },
         outcome: if s == FAILED {

@@ -17,6 +17,10 @@
 //! of one step's 0.05 mm): the planner's cell carries the length-weighted mean curvature and
 //! speed of the ring's arcs, equal to the section's to within rounding, and the two paths
 //! otherwise run the same arithmetic.
+//!
+//! The second test does the same with time-domain loads (`loads = { model = "time_domain" }`)
+//! against `railwear simulate` itself: a case file on the planner's cell track of that curve,
+//! run by the simulate driver (dynamics with irregularities → wear → scaled step → update).
 
 use std::path::{Path, PathBuf};
 
@@ -26,16 +30,19 @@ use railwear::planner::engine::{plan, PlanOptions};
 use railwear::planner::quasi_static::{
     model_at_mean_payload, CellLoads, CurveCase, QuasiStaticCore,
 };
-use railwear::planner::record::{ProfileGrid, SampleOutcome};
+use railwear::planner::record::{PlanResult, ProfileGrid, SampleOutcome, SampleOutput};
+use railwear::planner::settings::{LoadModel, TimeDomainSettings};
+use railwear::planner::time_domain::{CellTrackLayout, TimeDomainCore};
 use railwear::planner::Shard;
 use railwear::profile::io::{read_profile, ReadOptions};
 use railwear::profile::measures::wheel_measures;
 use railwear::profile::{Profile, ProfileKind};
 use railwear::scenario::Scenario;
+use railwear::simulate::prepare;
 use railwear::vehicle::setup::Rails;
 use railwear::vehicle::VehicleModel;
 use railwear::wear::{
-    evolve_wheel, EvolutionError, EvolutionSettings, PairLoads, Smoothing, WearLoad,
+    evolve_wheel, EvolutionError, EvolutionSettings, PairLoads, Smoothing, Snapshot, WearLoad,
     WearLoadProvider,
 };
 
@@ -89,74 +96,9 @@ impl WearLoadProvider for SteadyCurve<'_> {
     }
 }
 
-fn lerp(a: f64, b: f64, f: f64) -> f64 {
-    a + (b - a) * f
-}
-
-#[test]
-fn the_planner_reproduces_the_single_section_simulation_with_inputs_fixed() {
-    let scenario = Scenario::load(&root("tests/data/planner_exact/scenario.toml")).unwrap();
-    let options = PlanOptions {
-        samples: 1,
-        seed: 11,
-        threads: Some(1),
-        shard: Shard::WHOLE,
-        max_minutes: None,
-        progress: false,
-    };
-    let result = plan(&scenario, &options).unwrap();
-    let record = &result.records[0];
-    assert_eq!(record.inputs.wear_factor, 1.0);
-    let out = match &record.outcome {
-        SampleOutcome::Done(o) => o,
-        SampleOutcome::Failed(f) => panic!("the sample failed: {f:?}"),
-    };
-
-    // The deterministic simulation of the ring's curve.
-    let settings = &scenario.planner;
-    // The coach at its type's mean payload, the planner's load state.
-    let empty = VehicleModel::load(&root("fleets/vehicles/manchester.toml")).unwrap();
-    let model = model_at_mean_payload(&empty, &scenario.fleet.vehicle_types[0]).unwrap();
-    let rail = read("networks/rails/uic60_1in40.csv", ProfileKind::Rail);
-    let wheel = read("fleets/wheels/s1002.csv", ProfileKind::Wheel)
-        .resampled(settings.wheel_nodes)
-        .unwrap();
-    let rails = Rails {
-        profiles: [rail.clone(), rail.clone()],
-        gauge_m: scenario.network.section(0).geometry.nominal_gauge_m(),
-        inclination: Rails::standard().inclination,
-    };
-    let mut provider = SteadyCurve {
-        core: QuasiStaticCore::new(&model, settings.wear_law),
-        rails,
-        case: CurveCase {
-            radius_m: 300.0,
-            cant_m: 0.060,
-            speed_mps: 60.0 / 3.6,
-            leading: LeadingEnd::One,
-            friction: 0.35,
-        },
-        axles: model.wheelsets.len(),
-        last: None,
-    };
-    let reached = out
-        .wheel_measures
-        .iter()
-        .map(|m| m.distance_since_turning_m)
-        .fold(0.0, f64::max);
-    assert!(reached > 2000e3, "the coach ran {} km", reached / 1e3);
-    let evolution = EvolutionSettings {
-        step: settings.step,
-        smoothing: Smoothing::default(),
-        wheel_nodes: settings.wheel_nodes,
-        rail_nodes: settings.rail_nodes,
-        max_steps: 10_000,
-    };
-    // Beyond the planner's last reading, so that no step of the compared range is cut short
-    // by the end of the run.
-    let snapshots = evolve_wheel(&mut provider, &wheel, &rail, 2.0 * reached, &evolution).unwrap();
-    assert!(snapshots.len() > 5, "{} steps only", snapshots.len());
-
+/// The planner's sample against the simulation's snapshots: Sd, Sh, qR and the depth at every
+/// grid point, read at each snapshot's distance by the same linear interpolation.
+fn assert_matches(result: &PlanResult, out: &SampleOutput, snapshots: &[Snapshot]) {
     let measures: Vec<_> = snapshots
         .iter()
         .map(|s| wheel_measures(&s.profile).unwrap())
@@ -219,4 +161,265 @@ fn the_planner_reproduces_the_single_section_simulation_with_inputs_fixed() {
         snapshots.len() - 1
     );
     assert!(worst_depth < 1e-9, "depths differ by {worst_depth:e} m");
+}
+
+fn lerp(a: f64, b: f64, f: f64) -> f64 {
+    a + (b - a) * f
+}
+
+#[test]
+fn the_planner_reproduces_the_single_section_simulation_with_inputs_fixed() {
+    let scenario = Scenario::load(&root("tests/data/planner_exact/scenario.toml")).unwrap();
+    let options = PlanOptions {
+        samples: 1,
+        seed: 11,
+        threads: Some(1),
+        shard: Shard::WHOLE,
+        max_minutes: None,
+        progress: false,
+    };
+    let result = plan(&scenario, &options).unwrap();
+    let record = &result.records[0];
+    assert_eq!(record.inputs.wear_factor, 1.0);
+    let out = match &record.outcome {
+        SampleOutcome::Done(o) => o,
+        SampleOutcome::Failed(f) => panic!("the sample failed: {f:?}"),
+    };
+
+    // The deterministic simulation of the ring's curve.
+    let settings = &scenario.planner;
+    // The coach at its type's mean payload, the planner's load state.
+    let empty = VehicleModel::load(&root("fleets/vehicles/manchester.toml")).unwrap();
+    let model = model_at_mean_payload(&empty, &scenario.fleet.vehicle_types[0]).unwrap();
+    let rail = read("networks/rails/uic60_1in40.csv", ProfileKind::Rail);
+    let wheel = read("fleets/wheels/s1002.csv", ProfileKind::Wheel)
+        .resampled(settings.wheel_nodes)
+        .unwrap();
+    let rails = Rails {
+        profiles: [rail.clone(), rail.clone()],
+        gauge_m: scenario.network.section(0).geometry.nominal_gauge_m(),
+        inclination: Rails::standard().inclination,
+    };
+    let mut provider = SteadyCurve {
+        core: QuasiStaticCore::new(&model, settings.wear_law),
+        rails,
+        case: CurveCase {
+            radius_m: 300.0,
+            cant_m: 0.060,
+            speed_mps: 60.0 / 3.6,
+            leading: LeadingEnd::One,
+            friction: 0.35,
+            track_section: None,
+        },
+        axles: model.wheelsets.len(),
+        last: None,
+    };
+    let reached = out
+        .wheel_measures
+        .iter()
+        .map(|m| m.distance_since_turning_m)
+        .fold(0.0, f64::max);
+    assert!(reached > 2000e3, "the coach ran {} km", reached / 1e3);
+    let evolution = EvolutionSettings {
+        step: settings.step,
+        smoothing: Smoothing::default(),
+        wheel_nodes: settings.wheel_nodes,
+        rail_nodes: settings.rail_nodes,
+        max_steps: 10_000,
+    };
+    // Beyond the planner's last reading, so that no step of the compared range is cut short
+    // by the end of the run.
+    let snapshots = evolve_wheel(&mut provider, &wheel, &rail, 2.0 * reached, &evolution).unwrap();
+    assert!(snapshots.len() > 5, "{} steps only", snapshots.len());
+
+    assert_matches(&result, out, &snapshots);
+}
+
+/// The time-domain core of one cell with one profile on every wheel, as [`SteadyCurve`].
+struct CellRun<'a> {
+    core: TimeDomainCore<'a>,
+    rails: Rails,
+    case: CurveCase,
+    axles: usize,
+}
+
+impl WearLoadProvider for CellRun<'_> {
+    fn loads(&mut self, wheel: &Profile, _rail: &Profile) -> Result<PairLoads, EvolutionError> {
+        let wheels = vec![wheel.clone(); 2 * self.axles];
+        let loads = self
+            .core
+            .loads_on_geometry(&wheels, &wheels, &self.rails, &self.case)?;
+        let weighted: Vec<(&WearLoad, f64)> = loads.wheels.iter().map(|l| (l, 1.0)).collect();
+        let wheel = WearLoad::weighted_average(&weighted).ok_or(EvolutionError::NoWear)?;
+        let rail = loads.rails[Side::Right.index()].clone();
+        Ok(PairLoads { wheel, rail })
+    }
+}
+
+/// The same with time-domain loads (`loads = { model = "time_domain" }`), in two parts.
+///
+/// 1. The planner against the wear module's evolution driver with the time-domain core of
+///    the ring's cell as its provider (irregularities: realisation 0 of the ring's first
+///    section, the cell's main section): the planner's machinery leaves the core's result
+///    unchanged, to the quasi-static test's 1e-9 m.
+/// 2. That core against `railwear simulate`'s own provider: a case file on the planner's
+///    cell track (written as a section file), with the same vehicle (at the mean payload),
+///    rails, friction, irregularity model and seed (a case's realisation is stream
+///    (seed, 0, 0), the cell's (seed, section 0, realisation 0)), wear window and sample step.
+///    The simulation sums its wheel load over the vehicle's wheels in one pass, the core per
+///    wheel and then over the wheels: the same terms in another order, so the loads agree to
+///    1e-12 of their peak (rounding). The evolution is not compared bit for bit across the
+///    two: a time-domain run's adaptive step control turns a rounding difference in a profile
+///    into differences at its tolerance (rtol 1e-4), which then accumulate over the steps.
+#[test]
+fn with_time_domain_loads_the_planner_reproduces_railwear_simulate() {
+    let scenario =
+        Scenario::load(&root("tests/data/planner_exact_dynamics/scenario.toml")).unwrap();
+    let options = PlanOptions {
+        samples: 1,
+        seed: 11,
+        threads: Some(1),
+        shard: Shard::WHOLE,
+        max_minutes: None,
+        progress: false,
+    };
+    let result = plan(&scenario, &options).unwrap();
+    let record = &result.records[0];
+    assert_eq!(record.inputs.irregularity_realisation, Some(0));
+    let out = match &record.outcome {
+        SampleOutcome::Done(o) => o,
+        SampleOutcome::Failed(f) => panic!("the sample failed: {f:?}"),
+    };
+    let settings = &scenario.planner;
+    let LoadModel::TimeDomain(td) = settings.loads else {
+        panic!("the scenario has time-domain loads")
+    };
+    let empty = VehicleModel::load(&root("fleets/vehicles/manchester.toml")).unwrap();
+    let model = model_at_mean_payload(&empty, &scenario.fleet.vehicle_types[0]).unwrap();
+    let rail = read("networks/rails/uic60_1in40.csv", ProfileKind::Rail);
+    let wheel = read("fleets/wheels/s1002.csv", ProfileKind::Wheel)
+        .resampled(settings.wheel_nodes)
+        .unwrap();
+    let gauge_m = scenario.network.section(0).geometry.nominal_gauge_m();
+    let rails = Rails {
+        profiles: [rail.clone(), rail.clone()],
+        gauge_m,
+        inclination: Rails::standard().inclination,
+    };
+    let case = CurveCase {
+        radius_m: 300.0,
+        cant_m: 0.060,
+        speed_mps: 60.0 / 3.6,
+        leading: LeadingEnd::One,
+        friction: 0.35,
+        track_section: Some(0),
+    };
+    let core = || {
+        TimeDomainCore::new(
+            &model,
+            settings.wear_law,
+            td,
+            &scenario.network,
+            scenario.run.seed,
+            0,
+        )
+    };
+
+    // 1. The planner against the evolution driver on the core.
+    let mut provider = CellRun {
+        core: core(),
+        rails: rails.clone(),
+        case,
+        axles: model.wheelsets.len(),
+    };
+    let reached = out
+        .wheel_measures
+        .iter()
+        .map(|m| m.distance_since_turning_m)
+        .fold(0.0, f64::max);
+    assert!(reached > 500e3, "the coach ran {} km", reached / 1e3);
+    let evolution = EvolutionSettings {
+        step: settings.step,
+        smoothing: Smoothing::default(),
+        wheel_nodes: settings.wheel_nodes,
+        rail_nodes: settings.rail_nodes,
+        max_steps: 10_000,
+    };
+    let snapshots = evolve_wheel(&mut provider, &wheel, &rail, 2.0 * reached, &evolution).unwrap();
+    assert!(snapshots.len() > 3, "{} steps only", snapshots.len());
+    assert_matches(&result, out, &snapshots);
+
+    // 2. The core against simulate's provider on the same cell track.
+    let case_file = write_cell_case(&scenario, &td, &model, gauge_m);
+    let mut prepared = prepare(&case_file).unwrap();
+    assert_eq!(prepared.spec.wear.law, settings.wear_law);
+    prepared.vehicle = model.clone();
+    let simulated = prepared.provider().loads(&wheel, &rail).unwrap();
+    let planned = provider.loads(&wheel, &rail).unwrap();
+    for (what, a, b) in [
+        ("wheel", &simulated.wheel, &planned.wheel),
+        ("outer rail", &simulated.rail, &planned.rail),
+    ] {
+        let peak = a.max_depth();
+        assert!(peak > 0.0, "{what}: no wear");
+        let worst = a
+            .depth
+            .iter()
+            .zip(&b.depth)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max);
+        eprintln!(
+            "{what} load: simulate and the planner's core within {:e} of the peak",
+            worst / peak
+        );
+        assert!(
+            worst <= 1e-12 * peak,
+            "{what} loads differ by {worst:e} (peak {peak:e})"
+        );
+    }
+    let _ = std::fs::remove_dir_all(case_file.parent().unwrap());
+}
+
+/// A `railwear simulate` case file on the planner's cell track of the ring's curve.
+fn write_cell_case(
+    scenario: &Scenario,
+    td: &TimeDomainSettings,
+    model: &VehicleModel,
+    gauge_m: f64,
+) -> PathBuf {
+    let layout = CellTrackLayout::new(model, td);
+    let dir = std::env::temp_dir().join(format!("railwear-td-exact-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let section = format!(
+        "name = \"cell track\"\nnominal_gauge_mm = {}\n\
+         [[element]]\nkind = \"straight\"\nlength_m = {}\n\
+         [[element]]\nkind = \"transition\"\nlength_m = {}\n\
+         [[element]]\nkind = \"arc\"\nlength_m = {}\nradius_m = 300.0\ncant_mm = 60.0\n",
+        gauge_m * 1e3,
+        td.lead_in_m,
+        td.transition_m,
+        layout.arc_m,
+    );
+    std::fs::write(dir.join("section.toml"), section).unwrap();
+    let case = format!(
+        "name = \"ring curve\"\nvehicle = {:?}\nsection = \"section.toml\"\nspeed_kmh = 60.0\n\
+         rail = {:?}\nwheel = {:?}\n\
+         [[friction]]\nhigh_rail = 0.35\nlow_rail = 0.35\nweight = 1.0\n\
+         [irregularities]\nmodel = \"german-low\"\nseed = {}\n\
+         [wear]\nlaw = {{ law = \"tgamma\" }}\nwindow_m = [{}, {}]\nsample_step_m = {}\n\
+         [run]\nmode = \"wheel\"\nwheel_km = 1000.0\n",
+        root("fleets/vehicles/manchester.toml")
+            .display()
+            .to_string(),
+        root("networks/rails/uic60_1in40.csv").display().to_string(),
+        root("fleets/wheels/s1002.csv").display().to_string(),
+        scenario.run.seed,
+        layout.window_m.0,
+        layout.window_m.1,
+        td.sample_step_m,
+    );
+    let file = dir.join("case.toml");
+    std::fs::write(&file, case).unwrap();
+    file
 }

@@ -197,6 +197,7 @@ fn two_radii_in_one_class_weighted_against_direct_loads() {
                 speed_mps,
                 leading: LeadingEnd::One,
                 friction: mu,
+                track_section: None,
             };
             expected += w_mu * weight / total * mean_area(&mut core, &wheels, &rails, &case);
         }

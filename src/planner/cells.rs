@@ -48,6 +48,9 @@ pub struct WheelCell {
     pub rails: [std::path::PathBuf; 2],
     /// Share of the type's total distance run in this cell.
     pub share: f64,
+    /// The section that contributes most of the cell's length (the first of equals): its
+    /// irregularities stand for the cell's in time-domain loads.
+    pub section: usize,
 }
 
 #[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord)]
@@ -64,6 +67,8 @@ struct CellSum {
     curvature_length: f64,
     cant_length: f64,
     speed_length: f64,
+    /// (length, section) of the section with the most length in the cell so far.
+    main_section: (f64, u32),
 }
 
 /// How often each section was run in each direction with each end leading.
@@ -90,9 +95,10 @@ fn run_counts<'h>(
 /// Wheel cells of one vehicle type from the reference histories of its vehicles.
 pub fn wheel_cells(network: &Network, histories: &[&VehicleHistory]) -> Vec<WheelCell> {
     let mut sums: BTreeMap<CellKey, CellSum> = BTreeMap::new();
+    let mut per_section: BTreeMap<(CellKey, u32), f64> = BTreeMap::new();
     let mut total = 0.0;
-    for (&(section, direction, leading_end), &count) in &run_counts(histories.iter().copied()) {
-        let section = network.section(section as usize);
+    for (&(index, direction, leading_end), &count) in &run_counts(histories.iter().copied()) {
+        let section = network.section(index as usize);
         let speed = section.speed_mps(direction);
         let rails = travel_rails(section, direction);
         for p in section.pieces() {
@@ -109,7 +115,13 @@ pub fn wheel_cells(network: &Network, histories: &[&VehicleHistory]) -> Vec<Whee
                 left: k > 0.0,
                 leading_two: leading_end == LeadingEnd::Two,
             };
+            let in_section = per_section.entry((key.clone(), index)).or_insert(0.0);
+            *in_section += length;
+            let in_section = *in_section;
             let s = sums.entry(key).or_default();
+            if in_section > s.main_section.0 {
+                s.main_section = (in_section, index);
+            }
             s.length += length;
             s.curvature_length += k.abs() * length;
             s.cant_length += p.cant_outer_m() * length;
@@ -134,6 +146,7 @@ pub fn wheel_cells(network: &Network, histories: &[&VehicleHistory]) -> Vec<Whee
                 },
                 rails: key.rails.clone(),
                 share: s.length / total,
+                section: s.main_section.1 as usize,
             }
         })
         .collect()

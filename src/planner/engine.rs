@@ -23,15 +23,17 @@ use crate::fleet::InitialProfile;
 use crate::network::{Direction, RailSide, TrackUse};
 use crate::operation::{LeadingEnd, SampleSettings};
 use crate::planner::cells::{rail_cells, travel_rails, wheel_cells, RailCell, REFERENCE_SAMPLE};
+use crate::planner::load_core::LoadCore;
 use crate::planner::prewarm::prewarm;
 use crate::planner::quasi_static::{model_at_mean_payload, CurveCase, QuasiStaticCore};
 use crate::planner::record::{
     CacheStats, PlanLayout, PlanResult, ProfileGrid, RailInfo, SampleRecord, VehicleInfo,
     WheelClassInfo,
 };
-use crate::planner::sample::{run_sample, SampleContext, Trajectories};
-use crate::planner::settings::{StepDepth, WheelPositions};
+use crate::planner::sample::{draw_load_state, run_sample, SampleContext, Trajectories};
+use crate::planner::settings::{LoadModel, LoadState, StepDepth, WheelPositions};
 use crate::planner::shard::Shard;
+use crate::planner::time_domain::TimeDomainCore;
 use crate::planner::trajectory::{
     RailTraffic, RailTrajectory, StepSettings, WeightedCell, WheelTrajectory,
 };
@@ -131,6 +133,8 @@ struct WeightedCellSpec {
     leading: LeadingEnd,
     rails: Rails,
     share: f64,
+    /// Section whose irregularities stand for the cell's (time-domain loads).
+    section: usize,
 }
 
 /// A distinct rail curve: geometry, rails, traffic mix.
@@ -322,6 +326,7 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
                 leading: c.leading,
                 rails: rails_of(&mut files, &c.rails, gauge_of(0))?,
                 share: c.share,
+                section: c.section,
             });
         }
         wheel_cells_by_type.push(specs);
@@ -418,7 +423,10 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
                 "wear-coefficient factor per sample, log-normal, median 1, log-sd {}",
                 p.wear_log_sd
             ),
-        ],
+        ]
+        .into_iter()
+        .chain(realisation_text(&p.loads))
+        .collect(),
         settings: vec![
             ("wear law".into(), format!("{:?}", p.wear_law)),
             ("step".into(), format!("{:?}", p.step)),
@@ -468,11 +476,7 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
                         .count()
                 ),
             ),
-            (
-                "loads".into(),
-                "quasi-static curving per load cell; straight track (R > 3000 m) without wear"
-                    .into(),
-            ),
+            ("loads".into(), loads_text(&p.loads)),
             (
                 "coupling".into(),
                 "wheels wear against the nominal rails; rails against the fleet's initial wheels"
@@ -540,21 +544,42 @@ fn step_settings(scenario: &Scenario) -> StepSettings {
     }
 }
 
+/// The core of one trajectory under load state `state`.
+fn load_core<'a>(
+    scenario: &'a Scenario,
+    model: &'a VehicleModel,
+    state: LoadState,
+) -> LoadCore<'a> {
+    let law = scenario.planner.wear_law;
+    match scenario.planner.loads {
+        LoadModel::QuasiStatic => LoadCore::QuasiStatic(QuasiStaticCore::new(model, law)),
+        LoadModel::TimeDomain(settings) => LoadCore::TimeDomain(TimeDomainCore::new(
+            model,
+            law,
+            settings,
+            &scenario.network,
+            scenario.run.seed,
+            state.realisation.unwrap_or(0),
+        )),
+    }
+}
+
 fn build_trajectories<'a>(
-    scenario: &Scenario,
+    scenario: &'a Scenario,
     p: &'a Prepared,
 ) -> Result<Trajectories<'a>, PlannerError> {
-    let law = scenario.planner.wear_law;
     let steps = step_settings(scenario);
+    let states = scenario.planner.load_states();
     let friction = &scenario.planner.friction;
     let wheels = p
         .start_sets
         .iter()
         .enumerate()
         .map(|(set, (t, profiles))| {
-            friction
+            states
                 .iter()
-                .map(|&(mu, _)| {
+                .map(|&state| {
+                    let mu = friction[state.friction].0;
                     let cells = p.wheel_cells[*t]
                         .iter()
                         .map(|c| WeightedCell {
@@ -564,14 +589,14 @@ fn build_trajectories<'a>(
                                 speed_mps: c.speed_mps,
                                 leading: c.leading,
                                 friction: mu,
+                                track_section: Some(c.section),
                             },
                             rails: c.rails.clone(),
                             share: c.share,
                         })
                         .collect();
-                    let core = QuasiStaticCore::new(&p.models[*t], law);
                     WheelTrajectory::new(
-                        core,
+                        load_core(scenario, &p.models[*t], state),
                         cells,
                         p.set_grids[set].clone(),
                         profiles.clone(),
@@ -587,9 +612,9 @@ fn build_trajectories<'a>(
         .rail_specs
         .iter()
         .map(|spec| {
-            friction
+            states
                 .iter()
-                .map(|&(mu, _)| rail_trajectory(p, spec, law, mu, steps).map(Mutex::new))
+                .map(|&state| rail_trajectory(scenario, p, spec, state, steps).map(Mutex::new))
                 .collect::<Result<Vec<_>, _>>()
         })
         .collect::<Result<Vec<_>, _>>()?;
@@ -606,12 +631,13 @@ fn build_trajectories<'a>(
 }
 
 fn rail_trajectory<'a>(
+    scenario: &'a Scenario,
     p: &'a Prepared,
     spec: &RailSpec,
-    law: crate::wear::WearLaw,
-    mu: f64,
+    state: LoadState,
     steps: StepSettings,
 ) -> Result<RailTrajectory<'a>, PlannerError> {
+    let mu = scenario.planner.friction[state.friction].0;
     let traffic = match spec.cell.radius_m {
         None => Vec::new(),
         Some(radius_m) => spec
@@ -630,13 +656,14 @@ fn rail_trajectory<'a>(
                                 speed_mps: spec.cell.speed_mps,
                                 leading,
                                 friction: mu,
+                                track_section: Some(spec.cell.section),
                             },
                             s,
                         )
                     })
                     .collect();
                 RailTraffic {
-                    core: QuasiStaticCore::new(&p.models[t], law),
+                    core: load_core(scenario, &p.models[t], state),
                     wheels: p.start_sets[set].1.clone(),
                     cases,
                     axle_share: share,
@@ -652,6 +679,35 @@ fn rail_trajectory<'a>(
         steps,
     )
     .map_err(|message| PlannerError::Setup(format!("rail trajectory: {message}")))
+}
+
+/// The summary's line on the loads.
+fn loads_text(loads: &LoadModel) -> String {
+    match loads {
+        LoadModel::QuasiStatic => {
+            "quasi-static curving per load cell on ideal track (no irregularities); straight \
+             track (R > 3000 m) without wear"
+                .into()
+        }
+        LoadModel::TimeDomain(t) => format!(
+            "time-domain run per load cell through its curve (straight {} m, clothoid {} m, \
+             {} m settling on the arc, {} m wear window, samples every {} m) with the \
+             irregularities of the cell's section; straight track (R > 3000 m) without wear",
+            t.lead_in_m, t.transition_m, t.settle_m, t.window_m, t.sample_step_m
+        ),
+    }
+}
+
+/// The summary's line on the sampled irregularity realisation, if any.
+fn realisation_text(loads: &LoadModel) -> Option<String> {
+    match loads {
+        LoadModel::QuasiStatic => None,
+        LoadModel::TimeDomain(t) => Some(format!(
+            "track-irregularity realisation per sample, uniform over {} realisations of each \
+             section's irregularity model (the same index on every section)",
+            t.realisations
+        )),
+    }
 }
 
 /// Runs the plan's samples of `options.shard`.
@@ -735,7 +791,7 @@ pub fn plan_policies(
                 None => not_run.push(*i),
             }
         }
-        let cache = cache_stats(&trajectories, &scenario.planner.friction, &records);
+        let cache = cache_stats(&trajectories, &scenario, &records);
         results.push(PlanResult {
             layout: prepared.layout.clone(),
             shard: format!("{}/{}", options.shard.index, options.shard.count),
@@ -750,10 +806,10 @@ pub fn plan_policies(
 }
 
 /// Wear-load evaluations computed, against those that evaluating every sample on its own
-/// would have needed: each sample would have computed the trajectories of its friction
+/// would have needed: each sample would have computed the trajectories of its load
 /// state (to the same lengths, an estimate from above the shared lengths).
-fn cache_stats(t: &Trajectories, friction: &[(f64, f64)], records: &[SampleRecord]) -> CacheStats {
-    // (friction state, counts) of every wheel and rail trajectory.
+fn cache_stats(t: &Trajectories, scenario: &Scenario, records: &[SampleRecord]) -> CacheStats {
+    // (load state, counts) of every wheel and rail trajectory.
     let wheel_counts = t.wheels.iter().flat_map(|set| {
         set.iter()
             .enumerate()
@@ -764,7 +820,7 @@ fn cache_stats(t: &Trajectories, friction: &[(f64, f64)], records: &[SampleRecor
             .enumerate()
             .filter_map(|(f, traj)| traj.lock().ok().map(|g| (f, g.counts())))
     });
-    let mut per_state = vec![0u64; friction.len()];
+    let mut per_state = vec![0u64; scenario.planner.load_states().len()];
     let mut worst_residual: f64 = 0.0;
     let (mut reused_solves, mut unworn_cells) = (0, 0);
     for (f, c) in wheel_counts.chain(rail_counts) {
@@ -776,12 +832,7 @@ fn cache_stats(t: &Trajectories, friction: &[(f64, f64)], records: &[SampleRecor
     let computed: u64 = per_state.iter().sum();
     let requests: u64 = records
         .iter()
-        .map(|r| {
-            friction
-                .iter()
-                .position(|(mu, _)| *mu == r.inputs.friction)
-                .map_or(0, |f| per_state[f])
-        })
+        .map(|r| per_state[draw_load_state(scenario, r.sample)])
         .sum();
     CacheStats {
         requests: requests.max(computed),

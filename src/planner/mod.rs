@@ -21,6 +21,7 @@
 pub mod aggregate;
 pub mod cells;
 pub mod engine;
+pub mod load_core;
 pub mod partial;
 pub mod prewarm;
 pub mod quasi_static;
@@ -30,6 +31,7 @@ pub mod seeds;
 pub mod settings;
 pub mod shard;
 pub mod study;
+pub mod time_domain;
 pub mod trajectory;
 pub mod virtual_check;
 

@@ -488,6 +488,7 @@ mod tests {
                 friction_state: "dry".into(),
                 friction,
                 wear_factor: 1.0,
+                irregularity_realisation: None,
                 mean_daily_distance_m: 400e3,
             },
             outcome: SampleOutcome::Done(Default::default()),

@@ -1,10 +1,10 @@
 //! Extends the reference trajectories, in parallel, before the samples run.
 //!
 //! The samples extend the shared trajectories on demand, each under the trajectory's lock, so
-//! two worker threads whose samples share a friction state would take turns on one
+//! two worker threads whose samples share a load state would take turns on one
 //! trajectory while the other state's waits. Here every trajectory is first extended to what
 //! the samples are expected to ask of it — the largest wear-coefficient factor κ of the
-//! samples in its friction state times the distance (wheels: the most-run vehicle of its
+//! samples in its load state times the distance (wheels: the most-run vehicle of its
 //! start set; rails: the busiest track it represents) of the reference operation sample
 //! ([`crate::planner::cells::REFERENCE_SAMPLE`], the one the load cells come from) — by a fixed number of workers taking the
 //! costliest trajectories first (wheels, then rails by their passages). A wheel trajectory
@@ -20,7 +20,7 @@ use std::sync::Mutex;
 
 use crate::fleet::ReprofilingPolicy;
 use crate::operation::VehicleHistory;
-use crate::planner::sample::{daily_traffic, draw_friction, draw_wear_factor, Trajectories};
+use crate::planner::sample::{daily_traffic, draw_load_state, draw_wear_factor, Trajectories};
 use crate::planner::trajectory::{RailTrajectory, WheelTrajectory};
 use crate::scenario::Scenario;
 
@@ -84,11 +84,11 @@ impl Job<'_, '_, '_> {
     }
 }
 
-/// Largest wear-coefficient factor of the `samples` in each friction state (0: no sample).
+/// Largest wear-coefficient factor of the `samples` in each load state (0: no sample).
 fn largest_factors(s: &Scenario, samples: &[u32]) -> Vec<f64> {
-    let mut kappa = vec![0.0_f64; s.planner.friction.len()];
+    let mut kappa = vec![0.0_f64; s.planner.load_states().len()];
     for &i in samples {
-        let f = draw_friction(s.run.seed, i, &s.planner.friction);
+        let f = draw_load_state(s, i);
         kappa[f] = kappa[f].max(draw_wear_factor(s.run.seed, i, s.planner.wear_log_sd));
     }
     kappa

@@ -99,6 +99,9 @@ pub struct CurveCase {
     pub speed_mps: f64,
     pub leading: LeadingEnd,
     pub friction: f64,
+    /// Network section whose track irregularities a time-domain run of the cell sees
+    /// ([`crate::planner::time_domain`]); `None`: ideal track. Steady curving ignores it.
+    pub track_section: Option<usize>,
 }
 
 /// The steady-curving wear evaluator of one vehicle type (tables cached across calls).

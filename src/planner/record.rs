@@ -156,6 +156,9 @@ pub struct SampledInputs {
     pub friction: f64,
     /// Multiplier on every wear coefficient (1 = nominal).
     pub wear_factor: f64,
+    /// Track-irregularity realisation index (time-domain loads; `None`: not drawn).
+    #[serde(default)]
+    pub irregularity_realisation: Option<u32>,
     /// Fleet mean of the daily km per vehicle in this sample, m.
     pub mean_daily_distance_m: f64,
 }

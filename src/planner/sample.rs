@@ -28,6 +28,7 @@ use crate::planner::record::{
     SampledInputs, TimeToLimitRow, TurningRow, WheelMeasureRow, WheelObservation,
 };
 use crate::planner::seeds::{sample_rng, Purpose};
+use crate::planner::settings::LoadModel;
 use crate::planner::trajectory::{RailTrajectory, WheelState, WheelTrajectory};
 use crate::scenario::Scenario;
 
@@ -36,11 +37,11 @@ const DAY_S: f64 = 86_400.0;
 
 /// Where each vehicle and rail finds its trajectory, shared by all samples.
 pub struct Trajectories<'a> {
-    /// [vehicle start set][friction state].
+    /// [vehicle start set][load state: (friction state, irregularity realisation)].
     pub wheels: Vec<Vec<Mutex<WheelTrajectory<'a>>>>,
     /// Per vehicle: its start set.
     pub vehicle_set: Vec<usize>,
-    /// [rail trajectory][friction state].
+    /// [rail trajectory][load state].
     pub rails: Vec<Vec<Mutex<RailTrajectory<'a>>>>,
     /// Per layout rail: (rail trajectory, index 0/1 of the rail left/right of travel).
     pub rail_of: Vec<(usize, usize)>,
@@ -79,6 +80,25 @@ pub fn draw_friction(seed: u64, sample: u32, states: &[(f64, f64)]) -> usize {
     states.len() - 1
 }
 
+/// Draws the track-irregularity realisation index (uniform over `realisations`); `None`
+/// for loads that do not see irregularities.
+pub fn draw_realisation(seed: u64, sample: u32, loads: &LoadModel) -> Option<u32> {
+    match loads {
+        LoadModel::QuasiStatic => None,
+        LoadModel::TimeDomain(t) => {
+            let mut rng = sample_rng(seed, u64::from(sample), Purpose::Irregularity);
+            Some(rng.random_range(0..t.realisations))
+        }
+    }
+}
+
+/// The load state of a sample: index into [`crate::planner::settings::PlannerSettings::load_states`].
+pub fn draw_load_state(s: &crate::scenario::Scenario, sample: u32) -> usize {
+    let friction = draw_friction(s.run.seed, sample, &s.planner.friction);
+    let realisation = draw_realisation(s.run.seed, sample, &s.planner.loads);
+    s.planner.load_state_index(friction, realisation)
+}
+
 /// Draws the wear-coefficient factor (log-normal, median 1).
 pub fn draw_wear_factor(seed: u64, sample: u32, log_sd: f64) -> f64 {
     if log_sd == 0.0 {
@@ -92,15 +112,18 @@ pub fn draw_wear_factor(seed: u64, sample: u32, log_sd: f64) -> f64 {
 pub fn run_sample(ctx: &SampleContext, sample: u32) -> SampleRecord {
     let s = ctx.scenario;
     let friction_state = draw_friction(s.run.seed, sample, &s.planner.friction);
+    let realisation = draw_realisation(s.run.seed, sample, &s.planner.loads);
+    let load_state = s.planner.load_state_index(friction_state, realisation);
     let wear_factor = draw_wear_factor(s.run.seed, sample, s.planner.wear_log_sd);
     let mu = s.planner.friction[friction_state].0;
     let mut inputs = SampledInputs {
         friction_state: format!("μ {mu:.2}"),
         friction: mu,
         wear_factor,
+        irregularity_realisation: realisation,
         mean_daily_distance_m: 0.0,
     };
-    let outcome = match evaluate(ctx, sample, friction_state, wear_factor, &mut inputs) {
+    let outcome = match evaluate(ctx, sample, load_state, wear_factor, &mut inputs) {
         Ok(out) => SampleOutcome::Done(out),
         Err(Failure(stage, reason)) => SampleOutcome::Failed(SampleFailure {
             stage: stage.into(),
@@ -165,7 +188,7 @@ pub(crate) fn daily_traffic(
 fn evaluate(
     ctx: &SampleContext,
     sample: u32,
-    friction: usize,
+    load_state: usize,
     kappa: f64,
     inputs: &mut SampledInputs,
 ) -> Result<SampleOutput, Failure> {
@@ -184,10 +207,10 @@ fn evaluate(
     inputs.mean_daily_distance_m = total / (traffic.vehicle_m.len().max(1) * days.max(1)) as f64;
     let mut out = SampleOutput::default();
     for v in 0..s.fleet.vehicles.len() {
-        run_vehicle(ctx, v, friction, kappa, &traffic.vehicle_m[v], &mut out)
+        run_vehicle(ctx, v, load_state, kappa, &traffic.vehicle_m[v], &mut out)
             .map_err(|r| Failure("wheel wear", r))?;
     }
-    run_rails(ctx, friction, kappa, &traffic.track, &mut out)
+    run_rails(ctx, load_state, kappa, &traffic.track, &mut out)
         .map_err(|r| Failure("rail wear", r))?;
     Ok(out)
 }
@@ -203,7 +226,7 @@ struct VehicleRun {
 fn run_vehicle(
     ctx: &SampleContext,
     v: usize,
-    friction: usize,
+    load_state: usize,
     kappa: f64,
     daily_m: &[f64],
     out: &mut SampleOutput,
@@ -212,7 +235,7 @@ fn run_vehicle(
     let t = ctx.trajectories;
     let vehicle = &s.fleet.vehicles[v];
     let wheels = vehicle.wheels.len();
-    let traj = &t.wheels[t.vehicle_set[v]][friction];
+    let traj = &t.wheels[t.vehicle_set[v]][load_state];
     let mut state = VehicleRun {
         since_m: 0.0,
         odometer_m: 0.0,
@@ -404,7 +427,7 @@ fn record_wheels(
 
 fn run_rails(
     ctx: &SampleContext,
-    friction: usize,
+    load_state: usize,
     kappa: f64,
     track: &[Vec<(f64, f64)>],
     out: &mut SampleOutput,
@@ -414,7 +437,7 @@ fn run_rails(
         let (traj, k) = t.rail_of[rail];
         let (section, use_index) = t.rail_track[rail];
         let daily = &track[section * 3 + use_index];
-        let mut tr = t.rails[traj][friction]
+        let mut tr = t.rails[traj][load_state]
             .lock()
             .map_err(|_| "a worker panicked".to_string())?;
         for (snapshot, &day) in ctx.snapshot_days.iter().enumerate() {

@@ -19,6 +19,8 @@ pub enum Purpose {
     WearCoefficient,
     /// Wheel-profile classes of other traffic.
     WheelClass,
+    /// Track-irregularity realisation index.
+    Irregularity,
 }
 
 impl Purpose {
@@ -29,6 +31,7 @@ impl Purpose {
             Purpose::Load => b"loadvehi",
             Purpose::WearCoefficient => b"wearcoef",
             Purpose::WheelClass => b"whlclass",
+            Purpose::Irregularity => b"irregrlz",
         })
     }
 }

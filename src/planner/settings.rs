@@ -13,6 +13,7 @@
 //! rail_nodes = 300
 //! wheel_positions = "each"                 # or "vehicle_mean" (one profile per vehicle)
 //! step_depth = "raw"                       # or "smoothed": what the depth limit bounds
+//! loads = { model = "quasi_static" }       # or { model = "time_domain", realisations = 4 }
 //!
 //! [planner.friction]                       # friction collective, one state per sample
 //! values = [0.25, 0.30, 0.40]
@@ -41,6 +42,17 @@
 //!   the smoothing window — a rail's gauge corner under flange contact, whose raw peak can be
 //!   several times the depth actually removed — and there `smoothed` bounds what the profile
 //!   changes by per step, with fewer steps.
+//! * **Loads**: `quasi_static` (default) solves the steady curving of each load cell on
+//!   ideal track ([`crate::planner::quasi_static`]); `time_domain` runs the vehicle through
+//!   each cell's curve with the track irregularities of a realisation drawn per sample
+//!   ([`crate::planner::time_domain`]) — the dynamics of `railwear simulate` (seed 003 §2:
+//!   the lateral rail irregularities excite the vehicle, and the wear takes over their
+//!   stochasticity). Each sample draws one realisation index 0 … `realisations` − 1 for the
+//!   whole network (every section gets its own realisation of its irregularity model under
+//!   that index), so the wear-load cache is keyed by (friction state, realisation). The
+//!   time-domain loads cost ≈ 0.03 s per cell for a coach and ≈ 1 s for a six-axle tram at
+//!   walking speed, against 1–100 ms for a steady-curving solve: the mode is for small
+//!   networks and for checking the quasi-static forecast, not for the default scenario.
 
 use std::path::Path;
 
@@ -72,6 +84,132 @@ pub struct PlannerSpec {
     pub wheel_positions: WheelPositions,
     #[serde(default)]
     pub step_depth: StepDepth,
+    #[serde(default)]
+    pub loads: LoadModel,
+}
+
+/// Where a load cell's wear loads come from (`[planner] loads`).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Default)]
+#[serde(tag = "model", rename_all = "snake_case", deny_unknown_fields)]
+pub enum LoadModel {
+    /// Steady curving on ideal track.
+    #[default]
+    QuasiStatic,
+    /// Time-domain runs through each cell's curve with sampled irregularity realisations.
+    TimeDomain(TimeDomainSettings),
+}
+
+/// `loads = { model = "time_domain", … }`: the realisations sampled and the cell track
+/// ([`crate::planner::time_domain`] lays it out).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TimeDomainSettings {
+    /// Irregularity realisations per section that samples draw from.
+    #[serde(default = "default_realisations")]
+    pub realisations: u32,
+    /// Straight track before the curve's transition, m.
+    #[serde(default = "default_lead_in_m")]
+    pub lead_in_m: f64,
+    /// Clothoid (with the cant ramp) into the curve, m.
+    #[serde(default = "default_transition_m")]
+    pub transition_m: f64,
+    /// Running on the curve, with the whole vehicle on it, before the wear window, m.
+    #[serde(default = "default_settle_m")]
+    pub settle_m: f64,
+    /// Length of curve whose contact history makes the wear loads, m.
+    #[serde(default = "default_window_m")]
+    pub window_m: f64,
+    /// Track length each output sample of the window stands for, m.
+    #[serde(default = "default_sample_step_m")]
+    pub sample_step_m: f64,
+}
+
+// Defaults of the time-domain cell track. Four realisations: the smallest pool whose spread
+// the summary can show with its quartiles; more cost one trajectory set each.
+fn default_realisations() -> u32 {
+    4
+}
+// 20 m of straight and a 20 m clothoid: a tram or coach enters the curve from a settled
+// state (the straight's length is that of the bundled curve cases' run-ins, networks/cases).
+fn default_lead_in_m() -> f64 {
+    20.0
+}
+fn default_transition_m() -> f64 {
+    20.0
+}
+// 20 m on the curve before the window: the entry transient of the bundled vehicles decays
+// within ≈ 10 m at their line speeds (`railwear dynamics` on networks/sections).
+fn default_settle_m() -> f64 {
+    20.0
+}
+// A 50 m window covers the irregularities' wavelengths up to 50 m once and the 3–25 m band,
+// where the FRA and German spectra hold most of their lateral variance, twice or more.
+fn default_window_m() -> f64 {
+    50.0
+}
+// 0.5 m: `railwear simulate`'s default sample step (networks/cases).
+fn default_sample_step_m() -> f64 {
+    0.5
+}
+
+impl Default for TimeDomainSettings {
+    fn default() -> Self {
+        Self {
+            realisations: default_realisations(),
+            lead_in_m: default_lead_in_m(),
+            transition_m: default_transition_m(),
+            settle_m: default_settle_m(),
+            window_m: default_window_m(),
+            sample_step_m: default_sample_step_m(),
+        }
+    }
+}
+
+impl LoadModel {
+    /// Realisations per section the samples draw from (1 for quasi-static loads, which do
+    /// not see irregularities).
+    pub fn realisations(&self) -> u32 {
+        match self {
+            LoadModel::QuasiStatic => 1,
+            LoadModel::TimeDomain(t) => t.realisations,
+        }
+    }
+
+    fn check(&self) -> Result<(), (&'static str, String, String)> {
+        let LoadModel::TimeDomain(t) = self else {
+            return Ok(());
+        };
+        if !(1..=1000).contains(&t.realisations) {
+            return Err((
+                "loads.realisations",
+                t.realisations.to_string(),
+                "must be between 1 and 1000".into(),
+            ));
+        }
+        let lengths = [
+            ("loads.lead_in_m", t.lead_in_m, 0.0),
+            ("loads.transition_m", t.transition_m, 0.0),
+            ("loads.settle_m", t.settle_m, 0.0),
+            ("loads.window_m", t.window_m, t.sample_step_m),
+        ];
+        for (key, value, least) in lengths {
+            if !(value.is_finite() && value >= least && value <= 10_000.0) {
+                return Err((
+                    key,
+                    value.to_string(),
+                    format!("must be a length from {least} m to 10 000 m"),
+                ));
+            }
+        }
+        if !(t.sample_step_m.is_finite() && t.sample_step_m > 0.0 && t.sample_step_m <= 5.0) {
+            return Err((
+                "loads.sample_step_m",
+                t.sample_step_m.to_string(),
+                "must lie in (0, 5] m".into(),
+            ));
+        }
+        Ok(())
+    }
 }
 
 /// Which depth of a wear load the step's depth limit bounds.
@@ -135,6 +273,7 @@ pub struct PlannerSettings {
     pub wear_log_sd: f64,
     pub wheel_positions: WheelPositions,
     pub step_depth: StepDepth,
+    pub loads: LoadModel,
 }
 
 /// Dry wheel–rail friction of seed 001 (μ 0.3 on dry rail in its GENSYS runs) with a
@@ -221,6 +360,9 @@ impl PlannerSettings {
                 "must be between 0 and 2",
             ));
         }
+        spec.loads
+            .check()
+            .map_err(|(key, value, reason)| err(key, value, &reason))?;
         Ok(Self {
             snapshot_days,
             grid_points,
@@ -232,8 +374,40 @@ impl PlannerSettings {
             wear_log_sd,
             wheel_positions: spec.wheel_positions,
             step_depth: spec.step_depth,
+            loads: spec.loads,
         })
     }
+}
+
+impl PlannerSettings {
+    /// Load states: (friction state, realisation) pairs; a sample's state indexes the
+    /// wear-load cache ([`crate::planner::sample::Trajectories`]).
+    pub fn load_states(&self) -> Vec<LoadState> {
+        let realisations = self.loads.realisations();
+        let time_domain = matches!(self.loads, LoadModel::TimeDomain(_));
+        (0..self.friction.len())
+            .flat_map(|friction| {
+                (0..realisations).map(move |r| LoadState {
+                    friction,
+                    realisation: time_domain.then_some(r),
+                })
+            })
+            .collect()
+    }
+
+    /// Index of (friction state, realisation) in [`Self::load_states`].
+    pub fn load_state_index(&self, friction: usize, realisation: Option<u32>) -> usize {
+        friction * self.loads.realisations() as usize + realisation.unwrap_or(0) as usize
+    }
+}
+
+/// One load state of the wear-load cache.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct LoadState {
+    /// Index into the friction collective.
+    pub friction: usize,
+    /// Irregularity realisation (time-domain loads only).
+    pub realisation: Option<u32>,
 }
 
 fn check_snapshots(days: &[f64], horizon: f64) -> Result<Vec<f64>, String> {

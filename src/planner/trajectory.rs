@@ -32,7 +32,8 @@
 //!   its time.
 
 use crate::contact::ProfileId;
-use crate::planner::quasi_static::{CellLoads, CurveCase, QuasiStaticCore};
+use crate::planner::load_core::LoadCore;
+use crate::planner::quasi_static::{CellLoads, CurveCase};
 use crate::planner::record::ProfileGrid;
 use crate::planner::settings::{StepDepth, WheelPositions};
 use crate::profile::measures::{radius_loss, rail_wear, wheel_measures};
@@ -162,7 +163,7 @@ pub const MAX_STEPS: usize = 5000;
 /// The wheels of one vehicle type under one friction state.
 #[derive(Debug)]
 pub struct WheelTrajectory<'a> {
-    core: QuasiStaticCore<'a>,
+    core: LoadCore<'a>,
     cells: Vec<WeightedCell>,
     grids: Vec<ProfileGrid>,
     initial: Vec<Profile>,
@@ -196,7 +197,7 @@ struct WheelProfiles<'p> {
 /// it stalls, the cell's loads of the previous state (profiles one step apart). On the first
 /// state: a solve from the centred vehicle, then with the settling run.
 fn cell_loads(
-    core: &mut QuasiStaticCore,
+    core: &mut LoadCore,
     wheels: WheelProfiles,
     rails: &Rails,
     case: &CurveCase,
@@ -212,6 +213,9 @@ fn cell_loads(
             *last_good = Some(l.clone());
             Ok(l)
         }
+        // A time-domain run that fails (wheel unloading, flange climb) fails again on the same
+        // inputs, and its previous loads are not a stand-in for a physical failure.
+        Err(e) if !core.can_settle() => Err(describe(e)),
         Err(e) => match last_good {
             Some(previous) => {
                 // The update keeps the node count, so the previous loads fit the current
@@ -274,7 +278,7 @@ fn wheel_state(profile: &Profile, initial: &Profile) -> Result<WheelState, Strin
 
 impl<'a> WheelTrajectory<'a> {
     pub fn new(
-        core: QuasiStaticCore<'a>,
+        core: LoadCore<'a>,
         cells: Vec<WeightedCell>,
         grids: Vec<ProfileGrid>,
         initial: Vec<Profile>,
@@ -488,7 +492,7 @@ impl<'a> WheelTrajectory<'a> {
         }
         if refreshed {
             let ids: Vec<ProfileId> = self.geometry.iter().map(ProfileId::of).collect();
-            self.core.cache.retain_wheels(&ids);
+            self.core.retain_tables(&ids);
         }
     }
 
@@ -511,7 +515,7 @@ impl<'a> WheelTrajectory<'a> {
             evaluations: self.evaluations,
             reused: self.reused,
             dropped: self.dropped,
-            worst_residual: self.core.worst_residual,
+            worst_residual: self.core.worst_residual(),
         }
     }
 
@@ -618,7 +622,7 @@ pub struct RailStep {
 /// One traffic component of a rail: a vehicle type's core and wheels, its axle share.
 #[derive(Debug)]
 pub struct RailTraffic<'a> {
-    pub core: QuasiStaticCore<'a>,
+    pub core: LoadCore<'a>,
     pub wheels: Vec<Profile>,
     /// Cases (e.g. end 1 and end 2 leading) with their shares of this type's passages.
     pub cases: Vec<(CurveCase, f64)>,
@@ -808,7 +812,7 @@ impl<'a> RailTrajectory<'a> {
             measures,
         });
         for t in &mut self.traffic {
-            t.core.cache.clear();
+            t.core.clear_tables();
         }
         Ok(())
     }
@@ -822,7 +826,7 @@ impl<'a> RailTrajectory<'a> {
             worst_residual: self
                 .traffic
                 .iter()
-                .map(|t| t.core.worst_residual)
+                .map(|t| t.core.worst_residual())
                 .fold(0.0, f64::max),
         }
     }

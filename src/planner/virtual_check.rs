@@ -468,6 +468,7 @@ impl WearCheck {
                         speed_mps: s.speed_mps,
                         leading: LeadingEnd::One,
                         friction: mu,
+                        track_section: None,
                     };
                     let out = core
                         .loads(&t.wheels, &self.rails[s.rails], &case, true, None)

@@ -20,7 +20,7 @@
 //! | `workshop_load` | `month` (1-based, 30.4375-day months from day 0), `start_day`, `mean_wheelsets`, `p05_wheelsets`, `p50_wheelsets`, `p95_wheelsets` (wheelsets turned in the month, across samples), `mean_vehicle_visits`, `mean_volume_removed_cm3` |
 //! | `turnings` | `sample`, `vehicle`, `day`, `km`, `wheelsets`, `diameter_loss_mm`, `diameter_after_mm`, `volume_removed_cm3`, `reason`, `scrapped` |
 //! | `failures` | `sample`, `stage`, `reason` — written even when empty |
-//! | `samples` | `sample`, `friction_state`, `friction`, `wear_factor`, `mean_daily_km`, `outcome` (`done` / `failed`) |
+//! | `samples` | `sample`, `friction_state`, `friction`, `wear_factor`, `irregularity_realisation` (null for quasi-static loads), `mean_daily_km`, `outcome` (`done` / `failed`) |
 
 use super::tables::{ColumnData, Table};
 use crate::planner::aggregate::{check_result, records_in_order, FoldError, Forecast, Spread};
@@ -414,6 +414,14 @@ fn samples(f: &Forecast) -> Table {
         .with(
             "wear_factor",
             ColumnData::F64(rows.iter().map(|r| r.inputs.wear_factor).collect()),
+        )
+        .with(
+            "irregularity_realisation",
+            ColumnData::OptU32(
+                rows.iter()
+                    .map(|r| r.inputs.irregularity_realisation)
+                    .collect(),
+            ),
         )
         .with(
             "mean_daily_km",

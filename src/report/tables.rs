@@ -20,6 +20,8 @@ pub enum ColumnData {
     Str(Vec<String>),
     /// Floats with nulls (e.g. a time to limit that was not reached).
     OptF64(Vec<Option<f64>>),
+    /// Counts or indices with nulls (e.g. no irregularity realisation drawn).
+    OptU32(Vec<Option<u32>>),
     /// Strings with nulls.
     OptStr(Vec<Option<String>>),
     Bool(Vec<bool>),
@@ -33,6 +35,7 @@ impl ColumnData {
             ColumnData::U32(v) => v.len(),
             ColumnData::Str(v) => v.len(),
             ColumnData::OptF64(v) => v.len(),
+            ColumnData::OptU32(v) => v.len(),
             ColumnData::OptStr(v) => v.len(),
             ColumnData::Bool(v) => v.len(),
         }
@@ -105,6 +108,7 @@ pub fn to_data_frame(table: &Table) -> Result<DataFrame, TableError> {
             ColumnData::U32(v) => Column::new(name, v),
             ColumnData::Str(v) => Column::new(name, v),
             ColumnData::OptF64(v) => Column::new(name, v),
+            ColumnData::OptU32(v) => Column::new(name, v),
             ColumnData::OptStr(v) => Column::new(name, v),
             ColumnData::Bool(v) => Column::new(name, v),
         });

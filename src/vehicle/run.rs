@@ -20,7 +20,7 @@ use super::integrate::{Bs32, IntegrationError, Rhs, StepControl, StepView};
 use super::model::VehicleModel;
 use super::record::{contact_records, diagnostics, ContactRecord, DiagnosticRow};
 use super::system::{DynamicsSettings, VehicleContacts, VehicleSystem};
-use super::track_frame::TrackTable;
+use super::track_frame::{IrregularityRamp, TrackTable};
 use crate::contact::{ContactError, Side};
 
 /// Climb past the steepest flange point that counts as derailment (m): 5 mm, a sixth of an
@@ -227,11 +227,15 @@ fn initial_state(
         }
         return Ok(s.clone());
     }
-    // Every wheelset starts on the mean line of its (irregular) rails, shifted as asked.
+    // Every wheelset starts on the mean line of its rails, shifted as asked (the
+    // irregularities are faded in from zero as the vehicle starts, see `track_frame`).
     let mut state = DVector::zeros(len);
     for w in &system.model.wheelsets {
         let station = system.start_station + system.model.bodies[w.body].x_m;
-        let rails = system.track.at_wheelset(station).rail_offset;
+        let rails = system
+            .track
+            .at_wheelset_ramped(station, IrregularityRamp::after(0.0))
+            .rail_offset;
         state[system.layout.body_start[w.body]] =
             0.5 * (rails[0] + rails[1]) + options.initial_wheelset_shift_m;
     }

@@ -46,7 +46,7 @@ use super::model::{VehicleModel, Wheelset};
 use super::spec::AxleKind;
 use super::statics::GRAVITY_MPS2;
 use super::suspension::{attachments, element_effect, BodyFrame, BodyLoad};
-use super::track_frame::TrackTable;
+use super::track_frame::{IrregularityRamp, TrackTable};
 use super::wheel_forces::{ContactSolver, WheelResult, WheelsetInput};
 use super::wheel_rail::{RollState, WheelRailTable};
 use crate::contact::{ContactError, Material, Side, TangentialModel};
@@ -338,7 +338,8 @@ impl<'a> VehicleSystem<'a> {
             };
             match self.body_wheelset[b] {
                 Some(w) => {
-                    frame.track = self.track.at_wheelset(station);
+                    let ramp = IrregularityRamp::after(s_ref - self.start_station);
+                    frame.track = self.track.at_wheelset_ramped(station, ramp);
                     self.wheelset_kinematics(s_ref, w, &mut frame, state)?;
                 }
                 None => {

@@ -15,10 +15,52 @@
 //!   offsets of the two rails (alignment ± gauge/2) and the cross-level, which wheelsets see
 //!   as an extra bank −c/b (c > 0 raises the left rail; b the cant base). The vertical
 //!   channel is not used: the vehicle model has no vertical degrees of freedom.
+//! * **Run-in ramp**: a run starts with every body centred on the nominal track, so the
+//!   irregularities are faded in over the first [`IRREGULARITY_RAMP_M`] the vehicle runs
+//!   ([`IrregularityRamp`], a half-cosine in the distance run, the same factor for every
+//!   wheelset): without it a wheelset starts on rails already displaced by the realisation
+//!   (FRA class 4 alignment: ≈ 13 mm RMS over 3–150 m) while its bogie and carbody sit on the
+//!   centre line, and the suspension's first reaction unloaded a wheel within 11 m in every
+//!   second run of the bundled vehicles.
 
 use crate::track::{Irregularities, Section};
 
 use super::error::DynamicsError;
+
+/// Distance the vehicle runs while the irregularities are faded in (m): 20 m, about twice the
+/// kinematic wavelength of a wheelset on S1002/UIC60 (≈ 10–20 m at the bundled vehicles'
+/// conicities), so the fade adds no excitation of its own at the wavelengths the vehicle
+/// responds to; the bundled cases and the planner's cell tracks run 40 m or more before the
+/// section's curve.
+pub const IRREGULARITY_RAMP_M: f64 = 20.0;
+
+/// The fade-in factor of the irregularities and its rate per metre run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IrregularityRamp {
+    pub factor: f64,
+    pub rate_per_m: f64,
+}
+
+impl IrregularityRamp {
+    /// Full irregularities.
+    pub const FULL: Self = Self {
+        factor: 1.0,
+        rate_per_m: 0.0,
+    };
+
+    /// After `run_m` metres of running: ½(1 − cos(π·run/L)) over the first L.
+    pub fn after(run_m: f64) -> Self {
+        if run_m >= IRREGULARITY_RAMP_M {
+            return Self::FULL;
+        }
+        let x = (run_m / IRREGULARITY_RAMP_M).max(0.0);
+        let phase = std::f64::consts::PI * x;
+        Self {
+            factor: 0.5 * (1.0 - phase.cos()),
+            rate_per_m: 0.5 * std::f64::consts::PI * phase.sin() / IRREGULARITY_RAMP_M,
+        }
+    }
+}
 
 /// Spacing of the tabulated track (m), see the module docs for the accuracy.
 pub const TRACK_NODE_SPACING_M: f64 = 0.25;
@@ -157,10 +199,22 @@ impl TrackTable {
     /// The track under a wheelset: [`Self::at`] plus the irregularities (rail offsets and
     /// cross-level as extra bank).
     pub fn at_wheelset(&self, s: f64) -> TrackState {
+        self.at_wheelset_ramped(s, IrregularityRamp::FULL)
+    }
+
+    /// [`Self::at_wheelset`] with the irregularities scaled by `ramp` (the run-in fade; the
+    /// slopes carry the ramp's rate, since the vehicle's stations all advance with the
+    /// distance run).
+    pub fn at_wheelset_ramped(&self, s: f64, ramp: IrregularityRamp) -> TrackState {
         let mut state = self.at(s);
         if let Some(irr) = &self.irregularities {
-            let [lat, gauge, cross] =
-                [&irr.lateral_m, &irr.gauge_m, &irr.crosslevel_m].map(|c| sample(irr, c, s));
+            let [lat, gauge, cross] = [&irr.lateral_m, &irr.gauge_m, &irr.crosslevel_m].map(|c| {
+                let (value, slope) = sample(irr, c, s);
+                (
+                    ramp.factor * value,
+                    ramp.factor * slope + ramp.rate_per_m * value,
+                )
+            });
             for (k, sign) in [(0, 0.5), (1, -0.5)] {
                 state.rail_offset[k] += lat.0 + sign * gauge.0;
                 state.rail_offset_slope[k] += lat.1 + sign * gauge.1;
