@@ -9,6 +9,8 @@
 //!   loads, the same one the same bytes), so it must be, and is, a key of the cache;
 //! * samples draw the realisations uniformly, and the forecast does not depend on the
 //!   thread count;
+//! * on ideal straight track the left and right wheels wear alike, and far less than in the
+//!   curve;
 //! * a bad `loads` table is rejected by name.
 
 use std::path::{Path, PathBuf};
@@ -89,6 +91,11 @@ impl Cell {
 
     /// Wheel loads of every wheel under realisation `r` (`None`: ideal track).
     fn time_domain(&self, realisation: Option<u32>) -> Vec<WearLoad> {
+        self.time_domain_on(Self::case(None), realisation)
+    }
+
+    /// [`Self::time_domain`] on the curve of `case`.
+    fn time_domain_on(&self, mut case: CurveCase, realisation: Option<u32>) -> Vec<WearLoad> {
         let mut core = TimeDomainCore::new(
             &self.model,
             self.scenario.planner.wear_law,
@@ -97,7 +104,7 @@ impl Cell {
             self.scenario.run.seed,
             realisation.unwrap_or(0),
         );
-        let case = Self::case(realisation.map(|_| 0));
+        case.track_section = realisation.map(|_| 0);
         core.loads_on_geometry(&self.wheels, &self.wheels, &self.rails, &case)
             .unwrap()
             .wheels
@@ -163,6 +170,60 @@ fn on_ideal_track_the_time_domain_loads_are_the_steady_curving_loads() {
         assert!(
             (x - y).abs() <= 0.05 * largest,
             "wheel {w}: time domain {x:e} against steady curving {y:e} m²/m"
+        );
+    }
+}
+
+/// The straight cell (infinite radius, no cant). On ideal track the centred coach stays
+/// centred and its left and right wheels wear alike (mirror symmetry, to 1e-9 of the peak:
+/// the integration's tolerance on a state that stays at rest); the wear there is the
+/// T-gamma law's mild regime under the rolling-resistance torque's longitudinal creepage.
+/// With the irregularities the symmetry goes. Against the R 300 m curve a straight's wear is
+/// small (below a tenth: no flange contact on German low-disturbance track).
+#[test]
+fn straight_track_wears_symmetrically_and_far_less_than_a_curve() {
+    let cell = Cell::new();
+    let straight = CurveCase {
+        radius_m: f64::INFINITY,
+        cant_m: 0.0,
+        ..Cell::case(None)
+    };
+    let total = |loads: &[WearLoad]| -> f64 {
+        loads
+            .iter()
+            .zip(&cell.wheels)
+            .map(|(l, p)| area(l, p))
+            .sum()
+    };
+    // Largest difference between the two wheels of an axle, relative to the peak depth.
+    let asymmetry = |loads: &[WearLoad]| -> f64 {
+        let peak = loads.iter().map(WearLoad::max_depth).fold(0.0, f64::max);
+        loads
+            .chunks(2)
+            .flat_map(|axle| axle[0].depth.iter().zip(&axle[1].depth))
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max)
+            / peak
+    };
+    let ideal = cell.time_domain_on(straight, None);
+    let irregular = cell.time_domain_on(straight, Some(0));
+    let curve = total(&cell.time_domain(Some(0)));
+    let (ideal_area, irregular_area) = (total(&ideal), total(&irregular));
+    eprintln!(
+        "worn area per metre: straight ideal {ideal_area:e}, irregular {irregular_area:e}, \
+         curve {curve:e} m²/m; left–right asymmetry {:e} ideal, {:e} irregular",
+        asymmetry(&ideal),
+        asymmetry(&irregular)
+    );
+    assert!(
+        asymmetry(&ideal) < 1e-9,
+        "ideal straight track is symmetric"
+    );
+    assert!(asymmetry(&irregular) > 1e-3, "irregular track is not");
+    for a in [ideal_area, irregular_area] {
+        assert!(
+            a > 0.0 && a < 0.1 * curve,
+            "straight {a:e} against curve {curve:e}"
         );
     }
 }

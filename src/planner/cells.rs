@@ -92,8 +92,18 @@ fn run_counts<'h>(
     counts
 }
 
-/// Wheel cells of one vehicle type from the reference histories of its vehicles.
-pub fn wheel_cells(network: &Network, histories: &[&VehicleHistory]) -> Vec<WheelCell> {
+/// Radius bin of the straight cell (time-domain loads only).
+const STRAIGHT_BIN: i32 = i32::MAX;
+
+/// Wheel cells of one vehicle type from the reference histories of its vehicles. With
+/// `straight`, the pieces wider than [`STRAIGHT_RADIUS_M`] form one more cell per (rails,
+/// leading end), whose radius is their mean curvature's (infinite for straight track); time-
+/// domain loads wear the wheels there too, steady curving does not.
+pub fn wheel_cells(
+    network: &Network,
+    histories: &[&VehicleHistory],
+    straight: bool,
+) -> Vec<WheelCell> {
     let mut sums: BTreeMap<CellKey, CellSum> = BTreeMap::new();
     let mut per_section: BTreeMap<(CellKey, u32), f64> = BTreeMap::new();
     let mut total = 0.0;
@@ -105,14 +115,19 @@ pub fn wheel_cells(network: &Network, histories: &[&VehicleHistory]) -> Vec<Whee
             let length = count * p.length_m;
             total += length;
             let radius = p.radius_m();
-            if radius > STRAIGHT_RADIUS_M {
+            let wide = radius > STRAIGHT_RADIUS_M;
+            if wide && !straight {
                 continue;
             }
             let k = p.curvature_along(direction);
             let key = CellKey {
                 rails: rails.clone(),
-                radius_bin: curve_class_of(radius) as i32,
-                left: k > 0.0,
+                radius_bin: if wide {
+                    STRAIGHT_BIN
+                } else {
+                    curve_class_of(radius) as i32
+                },
+                left: !wide && k > 0.0,
                 leading_two: leading_end == LeadingEnd::Two,
             };
             let in_section = per_section.entry((key.clone(), index)).or_insert(0.0);
@@ -136,7 +151,12 @@ pub fn wheel_cells(network: &Network, histories: &[&VehicleHistory]) -> Vec<Whee
             let curvature = s.curvature_length / s.length;
             let sign = if key.left { 1.0 } else { -1.0 };
             WheelCell {
-                radius_m: sign / curvature,
+                // The straight cell (any hand): +∞ on straight track.
+                radius_m: if key.radius_bin == STRAIGHT_BIN && curvature == 0.0 {
+                    f64::INFINITY
+                } else {
+                    sign / curvature
+                },
                 cant_m: s.cant_length / s.length,
                 speed_mps: s.speed_length / s.length,
                 leading: if key.leading_two {

@@ -318,7 +318,8 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
             .filter(|h| fleet.vehicles[h.vehicle].vehicle_type == t)
             .collect();
         let mut specs = Vec::new();
-        for c in wheel_cells(&scenario.network, &hs) {
+        let time_domain = matches!(scenario.planner.loads, LoadModel::TimeDomain(_));
+        for c in wheel_cells(&scenario.network, &hs, time_domain) {
             specs.push(WeightedCellSpec {
                 radius_m: c.radius_m,
                 cant_m: c.cant_m,
@@ -345,8 +346,14 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
         // Curves of one radius band, hand, cant (to 10 mm) and speed (to 5 km/h) share a
         // rail trajectory (the first one's geometry): the rail-side analogue of the wheel
         // cells' bands.
+        // With time-domain loads every section keeps its own rails: its irregularity
+        // realisation is its own.
+        let own_track = match scenario.planner.loads {
+            LoadModel::TimeDomain(_) => Some(cell.section),
+            LoadModel::QuasiStatic => None,
+        };
         let key = format!(
-            "{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}",
+            "{own_track:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}",
             cell.radius_m
                 .map(|r| (crate::operation::curve_class_of(r.abs()), r > 0.0)),
             (cell.cant_m / 0.010).round() as i64,
@@ -638,7 +645,14 @@ fn rail_trajectory<'a>(
     steps: StepSettings,
 ) -> Result<RailTrajectory<'a>, PlannerError> {
     let mu = scenario.planner.friction[state.friction].0;
-    let traffic = match spec.cell.radius_m {
+    // Straight sections wear under time-domain loads only (steady curving has no creepage
+    // there); their cell track is straight.
+    let radius = match (spec.cell.radius_m, scenario.planner.loads) {
+        (Some(r), _) => Some(r),
+        (None, LoadModel::TimeDomain(_)) => Some(f64::INFINITY),
+        (None, LoadModel::QuasiStatic) => None,
+    };
+    let traffic = match radius {
         None => Vec::new(),
         Some(radius_m) => spec
             .mix
@@ -692,7 +706,8 @@ fn loads_text(loads: &LoadModel) -> String {
         LoadModel::TimeDomain(t) => format!(
             "time-domain run per load cell through its curve (straight {} m, clothoid {} m, \
              {} m settling on the arc, {} m wear window, samples every {} m) with the \
-             irregularities of the cell's section; straight track (R > 3000 m) without wear",
+             irregularities of the cell's section; straight track (R > 3000 m) as one more \
+             cell per rails and leading end, run on a straight",
             t.lead_in_m, t.transition_m, t.settle_m, t.window_m, t.sample_step_m
         ),
     }

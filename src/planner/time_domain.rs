@@ -8,8 +8,10 @@
 //! * **Cell track** (laid out once per cell and realisation, then cached): a straight of
 //!   `lead_in_m`, a clothoid of `transition_m` with the cant ramp, and an arc of the cell's
 //!   signed radius and cant long enough for the vehicle, `settle_m` of running with the whole
-//!   vehicle on the arc, and the `window_m` whose contact history counts. Gauge: the cell's
-//!   rails'. The vehicle starts centred at the start of the track, as `simulate` does.
+//!   vehicle on the arc, and the `window_m` whose contact history counts; the straight cell
+//!   (infinite radius) is one straight of the same length. Gauge: the cell's rails'. The
+//!   vehicle starts centred at the start of the track, as `simulate` does, and the
+//!   irregularities fade in over its first 20 m ([`crate::vehicle::track_frame`]).
 //! * **Irregularities**: the realisation `realisation` of the irregularity source of the
 //!   cell's section ([`CurveCase::track_section`]), drawn over the cell track's length with
 //!   the track module's stream (seed, section index, realisation): a sample that draws
@@ -281,6 +283,14 @@ pub fn cell_section(
 ) -> SectionSpec {
     let cant_mm = case.cant_m.abs() * 1e3;
     let mut elements = Vec::new();
+    if !case.radius_m.is_finite() {
+        // The straight cell: one straight of the same length.
+        elements.push(ElementSpec::Straight {
+            length_m: settings.lead_in_m + settings.transition_m + arc_m,
+            rail_inclination_one_in: None,
+        });
+        return section_spec(case, gauge_m, elements);
+    }
     if settings.lead_in_m > 0.0 {
         elements.push(ElementSpec::Straight {
             length_m: settings.lead_in_m,
@@ -304,6 +314,10 @@ pub fn cell_section(
         gauge_widening_mm: 0.0,
         rail_inclination_one_in: None,
     });
+    section_spec(case, gauge_m, elements)
+}
+
+fn section_spec(case: &CurveCase, gauge_m: f64, elements: Vec<ElementSpec>) -> SectionSpec {
     SectionSpec {
         name: Some(format!("cell track R {:.0} m", case.radius_m)),
         nominal_gauge_mm: gauge_m * 1e3,
