@@ -49,10 +49,11 @@
 //!   the lateral rail irregularities excite the vehicle, and the wear takes over their
 //!   stochasticity). Each sample draws one realisation index 0 … `realisations` − 1 for the
 //!   whole network (every section gets its own realisation of its irregularity model under
-//!   that index), so the wear-load cache is keyed by (friction state, realisation). The
-//!   time-domain loads cost ≈ 0.03 s per cell for a coach and ≈ 1 s for a six-axle tram at
-//!   walking speed, against 1–100 ms for a steady-curving solve: the mode is for small
-//!   networks and for checking the quasi-static forecast, not for the default scenario.
+//!   that index), so the wear-load cache is keyed by (friction state, realisation). One
+//!   time-domain cell costs ≈ 0.1 s for the Manchester coach and ≈ 0.74 s for a Sirio tram,
+//!   ≈ 45 times its steady-curving solve (criterion, `benches/planner_bench.rs`): the mode is
+//!   for small networks and for checking the quasi-static forecast, not for the default
+//!   scenario. Straight track wears under it too (one more cell per rails and leading end).
 
 use std::path::Path;
 
