@@ -121,6 +121,7 @@ fn cell_benches(c: &mut Criterion) {
             leading: LeadingEnd::One,
             friction: 0.35,
             track_section,
+            payload_state: 0,
         };
         let law = ring.planner.wear_law;
         let mut steady = QuasiStaticCore::new(&model, law);

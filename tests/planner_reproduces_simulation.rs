@@ -210,6 +210,7 @@ fn the_planner_reproduces_the_single_section_simulation_with_inputs_fixed() {
             leading: LeadingEnd::One,
             friction: 0.35,
             track_section: None,
+            payload_state: 0,
         },
         axles: model.wheelsets.len(),
         last: None,
@@ -313,6 +314,7 @@ fn with_time_domain_loads_the_planner_reproduces_railwear_simulate() {
         leading: LeadingEnd::One,
         friction: 0.35,
         track_section: Some(0),
+        payload_state: 0,
     };
     let core = || {
         TimeDomainCore::new(

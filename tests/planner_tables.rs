@@ -55,6 +55,7 @@ fn narrow_tables_give_the_same_coach_loads() {
         leading: LeadingEnd::One,
         friction: 0.3,
         track_section: None,
+        payload_state: 0,
     };
     assert_same_loads("manchester", case);
 }
@@ -68,6 +69,7 @@ fn narrow_tables_give_the_same_tram_loads() {
         leading: LeadingEnd::Two,
         friction: 0.3,
         track_section: None,
+        payload_state: 0,
     };
     assert_same_loads("sirio", case);
 }

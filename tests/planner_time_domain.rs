@@ -79,6 +79,7 @@ impl Cell {
             leading: LeadingEnd::One,
             friction: 0.35,
             track_section,
+            payload_state: 0,
         }
     }
 

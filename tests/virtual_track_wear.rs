@@ -198,6 +198,7 @@ fn two_radii_in_one_class_weighted_against_direct_loads() {
                 leading: LeadingEnd::One,
                 friction: mu,
                 track_section: None,
+                payload_state: 0,
             };
             expected += w_mu * weight / total * mean_area(&mut core, &wheels, &rails, &case);
         }

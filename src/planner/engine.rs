@@ -25,7 +25,7 @@ use crate::operation::{LeadingEnd, SampleSettings};
 use crate::planner::cells::{rail_cells, travel_rails, wheel_cells, RailCell, REFERENCE_SAMPLE};
 use crate::planner::load_core::LoadCore;
 use crate::planner::prewarm::prewarm;
-use crate::planner::quasi_static::{model_at_mean_payload, CurveCase, QuasiStaticCore};
+use crate::planner::quasi_static::{models_at_payload_states, CurveCase, QuasiStaticCore};
 use crate::planner::record::{
     CacheStats, PlanLayout, PlanResult, ProfileGrid, RailInfo, SampleRecord, VehicleInfo,
     WheelClassInfo,
@@ -108,7 +108,10 @@ impl ProfileFiles {
 /// Everything built before the samples run.
 struct Prepared {
     layout: PlanLayout,
-    models: Vec<VehicleModel>,
+    /// Per vehicle type: the model at each payload state.
+    models: Vec<Vec<VehicleModel>>,
+    /// Per vehicle type: the payload states' probabilities.
+    payload_weights: Vec<Vec<f64>>,
     /// Distinct initial wheel sets: (vehicle type, profiles in fleet order).
     start_sets: Vec<(usize, Vec<Profile>)>,
     vehicle_set: Vec<usize>,
@@ -179,6 +182,7 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
     }
     let mut files = ProfileFiles::new();
     let mut models = Vec::new();
+    let mut payload_weights = Vec::new();
     for vt in &fleet.vehicle_types {
         let m = VehicleModel::load(&vt.model).map_err(|e| PlannerError::Input {
             file: vt.model.clone(),
@@ -192,11 +196,14 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
                 fleet_axles: vt.axles,
             });
         }
-        let m = model_at_mean_payload(&m, vt).map_err(|message| PlannerError::Input {
-            file: fleet.source.clone(),
-            message,
-        })?;
-        models.push(m);
+        let states = models_at_payload_states(&m, vt, scenario.planner.payload_states).map_err(
+            |message| PlannerError::Input {
+                file: fleet.source.clone(),
+                message,
+            },
+        )?;
+        payload_weights.push(states.iter().map(|(_, p)| *p).collect());
+        models.push(states.into_iter().map(|(m, _)| m).collect());
     }
     // Initial wheel sets, their grids, and the wheel position classes.
     let mut start_sets: Vec<(usize, Vec<Profile>)> = Vec::new();
@@ -484,6 +491,7 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
                 ),
             ),
             ("loads".into(), loads_text(&p.loads)),
+            ("payload in the wear loads".into(), payload_text(scenario)),
             (
                 "coupling".into(),
                 "wheels wear against the nominal rails; rails against the fleet's initial wheels"
@@ -494,6 +502,7 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
     Ok(Prepared {
         layout,
         models,
+        payload_weights,
         start_sets,
         vehicle_set,
         set_grids,
@@ -554,20 +563,24 @@ fn step_settings(scenario: &Scenario) -> StepSettings {
 /// The core of one trajectory under load state `state`.
 fn load_core<'a>(
     scenario: &'a Scenario,
-    model: &'a VehicleModel,
+    models: &'a [VehicleModel],
     state: LoadState,
 ) -> LoadCore<'a> {
     let law = scenario.planner.wear_law;
     match scenario.planner.loads {
-        LoadModel::QuasiStatic => LoadCore::QuasiStatic(QuasiStaticCore::new(model, law)),
-        LoadModel::TimeDomain(settings) => LoadCore::TimeDomain(TimeDomainCore::new(
-            model,
-            law,
-            settings,
-            &scenario.network,
-            scenario.run.seed,
-            state.realisation.unwrap_or(0),
-        )),
+        LoadModel::QuasiStatic => {
+            LoadCore::QuasiStatic(QuasiStaticCore::with_payload_states(models, law))
+        }
+        LoadModel::TimeDomain(settings) => {
+            LoadCore::TimeDomain(TimeDomainCore::with_payload_states(
+                models,
+                law,
+                settings,
+                &scenario.network,
+                scenario.run.seed,
+                state.realisation.unwrap_or(0),
+            ))
+        }
     }
 }
 
@@ -587,19 +600,23 @@ fn build_trajectories<'a>(
                 .iter()
                 .map(|&state| {
                     let mu = friction[state.friction].0;
+                    let payload = &p.payload_weights[*t];
                     let cells = p.wheel_cells[*t]
                         .iter()
-                        .map(|c| WeightedCell {
-                            case: CurveCase {
-                                radius_m: c.radius_m,
-                                cant_m: c.cant_m,
-                                speed_mps: c.speed_mps,
-                                leading: c.leading,
-                                friction: mu,
-                                track_section: Some(c.section),
-                            },
-                            rails: c.rails.clone(),
-                            share: c.share,
+                        .flat_map(|c| {
+                            payload.iter().enumerate().map(move |(k, w)| WeightedCell {
+                                case: CurveCase {
+                                    radius_m: c.radius_m,
+                                    cant_m: c.cant_m,
+                                    speed_mps: c.speed_mps,
+                                    leading: c.leading,
+                                    friction: mu,
+                                    track_section: Some(c.section),
+                                    payload_state: k,
+                                },
+                                rails: c.rails.clone(),
+                                share: c.share * w,
+                            })
                         })
                         .collect();
                     WheelTrajectory::new(
@@ -659,21 +676,25 @@ fn rail_trajectory<'a>(
             .iter()
             .map(|&(t, set, share)| {
                 let two = spec.cell.leading_two_share;
+                let payload = &p.payload_weights[t];
                 let cases = [(LeadingEnd::One, 1.0 - two), (LeadingEnd::Two, two)]
                     .into_iter()
                     .filter(|(_, s)| *s > 0.0)
-                    .map(|(leading, s)| {
-                        (
-                            CurveCase {
-                                radius_m,
-                                cant_m: spec.cell.cant_m,
-                                speed_mps: spec.cell.speed_mps,
-                                leading,
-                                friction: mu,
-                                track_section: Some(spec.cell.section),
-                            },
-                            s,
-                        )
+                    .flat_map(|(leading, s)| {
+                        payload.iter().enumerate().map(move |(k, w)| {
+                            (
+                                CurveCase {
+                                    radius_m,
+                                    cant_m: spec.cell.cant_m,
+                                    speed_mps: spec.cell.speed_mps,
+                                    leading,
+                                    friction: mu,
+                                    track_section: Some(spec.cell.section),
+                                    payload_state: k,
+                                },
+                                s * w,
+                            )
+                        })
                     })
                     .collect();
                 RailTraffic {
@@ -710,6 +731,33 @@ fn loads_text(loads: &LoadModel) -> String {
              cell per rails and leading end, run on a straight",
             t.lead_in_m, t.transition_m, t.settle_m, t.window_m, t.sample_step_m
         ),
+    }
+}
+
+/// The summary's line on the payload states of the wear loads.
+fn payload_text(scenario: &Scenario) -> String {
+    let n = scenario.planner.payload_states;
+    let per_type = scenario
+        .fleet
+        .vehicle_types
+        .iter()
+        .map(|vt| {
+            let states = crate::planner::quasi_static::payload_states(vt, n)
+                .iter()
+                .map(|(kg, p)| format!("{kg:.0} kg (p {p:.2})"))
+                .collect::<Vec<_>>()
+                .join(", ");
+            format!("{}: {states}", vt.id)
+        })
+        .collect::<Vec<_>>()
+        .join("; ");
+    if n == 1 {
+        format!("the mean payload of each vehicle type ({per_type})")
+    } else {
+        format!(
+            "{n} equal-probability payload states per load cell, loads weighted by their \
+             probabilities ({per_type})"
+        )
     }
 }
 

@@ -5,7 +5,9 @@
 //! depth per metre run and each rail's depth per axle passage (seed 000 eq. 4–6 for a run
 //! whose every sample is the same steady state).
 //!
-//! The vehicle carries its type's mean payload ([`model_at_mean_payload`]).
+//! The vehicle carries its type's mean payload ([`model_at_mean_payload`]), or one of the
+//! payload states of its load-factor distribution ([`payload_states`]), each a load cell of
+//! its own with its probability in the cell's share.
 //!
 //! Wheel order is the fleet's (axle 1 side a, axle 1 side b, axle 2 …). The vehicle model's
 //! wheelset 0 is the front one when end 1 leads; with end 2 leading the same model runs
@@ -61,6 +63,70 @@ pub fn model_at_mean_payload(
     })
 }
 
+/// Draws of the load-factor distribution the payload states are cut from (4096: the states'
+/// conditional means then carry a sampling error of ≈ σ/√(4096/n), below 0.5 % of the rated
+/// payload for n ≤ 9 and any load factor in [0, 1]).
+const PAYLOAD_STATE_DRAWS: usize = 4096;
+/// Seed of those draws: a fixed stream, so the states are the same in every run and shard.
+const PAYLOAD_STATE_SEED: u64 = 0x7061_796c_6f61_6473; // "payloads"
+
+/// `n` payload states of a vehicle type, (payload kg, probability): the load-factor
+/// distribution cut into `n` bins of equal probability, each state the conditional mean of
+/// its bin (the quantisation that keeps the mean and minimises the squared error for a given
+/// n, Lloyd's condition on the bin means). `n = 1` is the mean payload exactly
+/// ([`VehicleType::mean_payload_kg`]). The planner weights the states' wear loads by their
+/// probabilities: the expected wear over the payload spread instead of the wear at the
+/// expected payload (wear is not linear in the axle load).
+pub fn payload_states(vehicle_type: &VehicleType, n: usize) -> Vec<(f64, f64)> {
+    if n <= 1 {
+        return vec![(vehicle_type.mean_payload_kg(), 1.0)];
+    }
+    use rand::SeedableRng;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(PAYLOAD_STATE_SEED);
+    let load = &vehicle_type.payload.load_factor;
+    let mut draws: Vec<f64> = (0..PAYLOAD_STATE_DRAWS)
+        .map(|_| load.sample(&mut rng))
+        .collect();
+    draws.sort_by(f64::total_cmp);
+    let per_bin = PAYLOAD_STATE_DRAWS / n;
+    (0..n)
+        .map(|k| {
+            let end = if k + 1 == n {
+                PAYLOAD_STATE_DRAWS
+            } else {
+                (k + 1) * per_bin
+            };
+            let bin = &draws[k * per_bin..end];
+            let mean_factor = bin.iter().sum::<f64>() / bin.len() as f64;
+            (
+                vehicle_type.payload.max_payload_kg * mean_factor,
+                bin.len() as f64 / PAYLOAD_STATE_DRAWS as f64,
+            )
+        })
+        .collect()
+}
+
+/// The vehicle model of a fleet type at each of its `n` payload states, with the states'
+/// probabilities.
+pub fn models_at_payload_states(
+    model: &VehicleModel,
+    vehicle_type: &VehicleType,
+    n: usize,
+) -> Result<Vec<(VehicleModel, f64)>, String> {
+    payload_states(vehicle_type, n)
+        .into_iter()
+        .map(|(kg, p)| {
+            model.with_payload(kg).map(|m| (m, p)).ok_or_else(|| {
+                format!(
+                    "vehicle type {}: cannot add a payload of {kg:.0} kg to the model \
+                     (no carbody mass)",
+                    vehicle_type.id
+                )
+            })
+        })
+        .collect()
+}
+
 /// Wear loads of one cell.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CellLoads {
@@ -102,12 +168,15 @@ pub struct CurveCase {
     /// Network section whose track irregularities a time-domain run of the cell sees
     /// ([`crate::planner::time_domain`]); `None`: ideal track. Steady curving ignores it.
     pub track_section: Option<usize>,
+    /// Index of the payload state (the core's vehicle models, [`payload_states`]).
+    pub payload_state: usize,
 }
 
 /// The steady-curving wear evaluator of one vehicle type (tables cached across calls).
 #[derive(Debug)]
 pub struct QuasiStaticCore<'a> {
-    pub model: &'a VehicleModel,
+    /// The vehicle at each payload state ([`CurveCase::payload_state`] indexes it).
+    pub models: &'a [VehicleModel],
     pub law: WearLaw,
     pub cache: TableCache,
     /// Largest equilibrium residual accepted so far.
@@ -125,9 +194,15 @@ pub fn fleet_wheel(axles: usize, p: usize, side: Side, leading: LeadingEnd) -> u
 }
 
 impl<'a> QuasiStaticCore<'a> {
+    /// One payload state: `model`.
     pub fn new(model: &'a VehicleModel, law: WearLaw) -> Self {
+        Self::with_payload_states(std::slice::from_ref(model), law)
+    }
+
+    /// The vehicle at several payload states.
+    pub fn with_payload_states(models: &'a [VehicleModel], law: WearLaw) -> Self {
         Self {
-            model,
+            models,
             law,
             cache: TableCache::with_half_range(PLANNER_TABLE_HALF_RANGE_M),
             worst_residual: 0.0,
@@ -165,14 +240,17 @@ impl<'a> QuasiStaticCore<'a> {
         allow_settling: bool,
         start: Option<&WarmStart>,
     ) -> Result<CellLoads, EvolutionError> {
-        let axles = self.model.wheelsets.len();
+        let base = self.models.get(case.payload_state).ok_or_else(|| {
+            EvolutionError::Provider(format!("no payload state {}", case.payload_state))
+        })?;
+        let axles = base.wheelsets.len();
         if wheels.len() != 2 * axles || geometry.len() != wheels.len() {
             return Err(EvolutionError::Provider(format!(
                 "the vehicle model has {axles} wheelsets but the fleet gives {} wheels",
                 wheels.len()
             )));
         }
-        let mut model = self.model.clone();
+        let mut model = base.clone();
         for (p, ws) in model.wheelsets.iter_mut().enumerate() {
             for side in Side::BOTH {
                 ws.profiles[side.index()] =

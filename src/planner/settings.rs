@@ -14,6 +14,7 @@
 //! wheel_positions = "each"                 # or "vehicle_mean" (one profile per vehicle)
 //! step_depth = "raw"                       # or "smoothed": what the depth limit bounds
 //! loads = { model = "quasi_static" }       # or { model = "time_domain", realisations = 4 }
+//! payload_states = 1                       # load-factor states per cell (1: the mean)
 //!
 //! [planner.friction]                       # friction collective, one state per sample
 //! values = [0.25, 0.30, 0.40]
@@ -42,6 +43,12 @@
 //!   the smoothing window — a rail's gauge corner under flange contact, whose raw peak can be
 //!   several times the depth actually removed — and there `smoothed` bounds what the profile
 //!   changes by per step, with fewer steps.
+//! * **Payload states**: the vehicles carry their type's mean payload (1, default), or the
+//!   wear loads of each cell are the probability-weighted mean over `payload_states` states
+//!   of the type's load-factor distribution — equal-probability bins, each at its
+//!   conditional mean ([`crate::planner::quasi_static::payload_states`]): the expected wear
+//!   over the payload spread, at `payload_states` times the cost. The operation's own payload
+//!   draws (per run) still carry the rails' tonnage.
 //! * **Loads**: `quasi_static` (default) solves the steady curving of each load cell on
 //!   ideal track ([`crate::planner::quasi_static`]); `time_domain` runs the vehicle through
 //!   each cell's curve with the track irregularities of a realisation drawn per sample
@@ -87,6 +94,8 @@ pub struct PlannerSpec {
     pub step_depth: StepDepth,
     #[serde(default)]
     pub loads: LoadModel,
+    #[serde(default)]
+    pub payload_states: Option<usize>,
 }
 
 /// Where a load cell's wear loads come from (`[planner] loads`).
@@ -275,6 +284,8 @@ pub struct PlannerSettings {
     pub wheel_positions: WheelPositions,
     pub step_depth: StepDepth,
     pub loads: LoadModel,
+    /// Payload states per load cell (1: the mean payload).
+    pub payload_states: usize,
 }
 
 /// Dry wheel–rail friction of seed 001 (μ 0.3 on dry rail in its GENSYS runs) with a
@@ -293,6 +304,8 @@ const DEFAULT_MAX_RAIL_PASSAGES: f64 = 200_000.0;
 /// Grid and profile resolution: 120 grid points (≈ 1.2 mm apart on a 140 mm wheel) and
 /// 300 profile nodes (≈ 0.5 mm) keep a wear step near 10 ms.
 const DEFAULT_GRID_POINTS: usize = 120;
+/// Most payload states: each multiplies the cost of every load cell.
+const MAX_PAYLOAD_STATES: usize = 9;
 const DEFAULT_NODES: usize = 300;
 
 impl PlannerSettings {
@@ -364,6 +377,14 @@ impl PlannerSettings {
         spec.loads
             .check()
             .map_err(|(key, value, reason)| err(key, value, &reason))?;
+        let payload_states = spec.payload_states.unwrap_or(1);
+        if !(1..=MAX_PAYLOAD_STATES).contains(&payload_states) {
+            return Err(err(
+                "payload_states",
+                payload_states.to_string(),
+                &format!("must be between 1 and {MAX_PAYLOAD_STATES}"),
+            ));
+        }
         Ok(Self {
             snapshot_days,
             grid_points,
@@ -376,6 +397,7 @@ impl PlannerSettings {
             wheel_positions: spec.wheel_positions,
             step_depth: spec.step_depth,
             loads: spec.loads,
+            payload_states,
         })
     }
 }

@@ -51,7 +51,9 @@ type TrackKey = (u64, u64, u64, Option<usize>);
 /// (tables and cell tracks cached across calls).
 #[derive(Debug)]
 pub struct TimeDomainCore<'a> {
-    pub model: &'a VehicleModel,
+    /// The vehicle at each payload state ([`CurveCase::payload_state`] indexes it; they share
+    /// their geometry, so the cell track is laid out on the first).
+    pub models: &'a [VehicleModel],
     pub law: WearLaw,
     pub settings: TimeDomainSettings,
     network: &'a Network,
@@ -72,8 +74,27 @@ impl<'a> TimeDomainCore<'a> {
         seed: u64,
         realisation: u32,
     ) -> Self {
+        Self::with_payload_states(
+            std::slice::from_ref(model),
+            law,
+            settings,
+            network,
+            seed,
+            realisation,
+        )
+    }
+
+    /// The vehicle at several payload states.
+    pub fn with_payload_states(
+        models: &'a [VehicleModel],
+        law: WearLaw,
+        settings: TimeDomainSettings,
+        network: &'a Network,
+        seed: u64,
+        realisation: u32,
+    ) -> Self {
         Self {
-            model,
+            models,
             law,
             settings,
             network,
@@ -108,7 +129,7 @@ impl<'a> TimeDomainCore<'a> {
 
     fn build_track(&self, case: &CurveCase, gauge_m: f64) -> Result<TrackTable, EvolutionError> {
         let provider = |e: String| EvolutionError::Provider(format!("cell track: {e}"));
-        let layout = CellTrackLayout::new(self.model, &self.settings);
+        let layout = CellTrackLayout::new(&self.models[0], &self.settings);
         let spec = cell_section(case, gauge_m, &self.settings, layout.arc_m);
         let section = Section::new(&spec).map_err(|e| provider(e.to_string()))?;
         let irregularities = match case.track_section {
@@ -148,14 +169,17 @@ impl<'a> TimeDomainCore<'a> {
         rails: &Rails,
         case: &CurveCase,
     ) -> Result<CellLoads, EvolutionError> {
-        let axles = self.model.wheelsets.len();
+        let base = self.models.get(case.payload_state).ok_or_else(|| {
+            EvolutionError::Provider(format!("no payload state {}", case.payload_state))
+        })?;
+        let axles = base.wheelsets.len();
         if wheels.len() != 2 * axles || geometry.len() != wheels.len() {
             return Err(EvolutionError::Provider(format!(
                 "the vehicle model has {axles} wheelsets but the fleet gives {} wheels",
                 wheels.len()
             )));
         }
-        let mut model = self.model.clone();
+        let mut model = base.clone();
         for (p, ws) in model.wheelsets.iter_mut().enumerate() {
             for side in Side::BOTH {
                 ws.profiles[side.index()] =
@@ -166,7 +190,7 @@ impl<'a> TimeDomainCore<'a> {
         let provider_err = |e: &dyn std::fmt::Display| EvolutionError::Provider(e.to_string());
         let contacts = vehicle_contacts(&model, rails, settings.material, &mut self.cache)
             .map_err(|e| provider_err(&e))?;
-        let layout = CellTrackLayout::new(self.model, &self.settings);
+        let layout = CellTrackLayout::new(&self.models[0], &self.settings);
         let options = RunOptions {
             output_step_m: self.settings.sample_step_m,
             record_window_m: Some(layout.window_m),
@@ -187,7 +211,7 @@ impl<'a> TimeDomainCore<'a> {
         case: &CurveCase,
         material: crate::contact::Material,
     ) -> Result<CellLoads, EvolutionError> {
-        let axles = self.model.wheelsets.len();
+        let axles = wheels.len() / 2;
         let wheel_grids: Vec<WearGrid> = wheels.iter().map(WearGrid::new).collect();
         let rail_grids = [
             WearGrid::new(&rails.profiles[0]),

@@ -469,6 +469,7 @@ impl WearCheck {
                         leading: LeadingEnd::One,
                         friction: mu,
                         track_section: None,
+                        payload_state: 0,
                     };
                     let out = core
                         .loads(&t.wheels, &self.rails[s.rails], &case, true, None)
