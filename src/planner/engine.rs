@@ -19,7 +19,7 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
-use crate::fleet::InitialProfile;
+use crate::fleet::{ClassVariation, InitialProfile};
 use crate::network::{Direction, RailSide, TrackUse};
 use crate::operation::{LeadingEnd, SampleSettings};
 use crate::planner::cells::{rail_cells, travel_rails, wheel_cells, RailCell, REFERENCE_SAMPLE};
@@ -114,6 +114,9 @@ struct Prepared {
     payload_weights: Vec<Vec<f64>>,
     /// Distinct initial wheel sets: (vehicle type, profiles in fleet order).
     start_sets: Vec<(usize, Vec<Profile>)>,
+    /// Wheel sets the rails see: the start sets (same indices), then other traffic's wheel
+    /// classes, each class profile on every wheel of its vehicle type.
+    rail_wheel_sets: Vec<(usize, Vec<Profile>)>,
     vehicle_set: Vec<usize>,
     set_grids: Vec<Vec<ProfileGrid>>,
     wheel_cells: Vec<Vec<WeightedCellSpec>>,
@@ -146,7 +149,7 @@ struct RailSpec {
     cell: RailCell,
     rails: Rails,
     grids: [ProfileGrid; 2],
-    /// (vehicle type, start set used as its wheels, axle share).
+    /// (vehicle type, rail wheel set used as its wheels, axle share).
     mix: Vec<(usize, usize, f64)>,
 }
 
@@ -339,6 +342,20 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
         }
         wheel_cells_by_type.push(specs);
     }
+    // Other traffic's wheel classes as wheel sets of the rails.
+    let mut rail_wheel_sets = start_sets.clone();
+    let mut class_sets: HashMap<(usize, usize), usize> = HashMap::new();
+    for o in &fleet.other_traffic {
+        let vt = &fleet.vehicle_types[o.vehicle_type];
+        for (j, p) in o.class_probabilities.iter().enumerate() {
+            if *p <= 0.0 || class_sets.contains_key(&(o.vehicle_type, j)) {
+                continue;
+            }
+            let profile = files.get(&fleet.wheel_classes[j].profile, ProfileKind::Wheel)?;
+            rail_wheel_sets.push((o.vehicle_type, vec![profile; 2 * vt.axles as usize]));
+            class_sets.insert((o.vehicle_type, j), rail_wheel_sets.len() - 1);
+        }
+    }
     // Rails of the layout and their distinct curves.
     let mut rails_info = Vec::new();
     let mut rail_of = Vec::new();
@@ -349,7 +366,13 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
         let section = scenario.network.section(cell.section);
         let paths = travel_rails(section, cell.direction);
         let rails = rails_of(&mut files, &paths, gauge_of(cell.section))?;
-        let mix = traffic_mix(scenario, &reference.histories, &cell, &vehicle_set);
+        let mix = traffic_mix(
+            scenario,
+            &reference.histories,
+            &cell,
+            &vehicle_set,
+            &class_sets,
+        );
         // Curves of one radius band, hand, cant (to 10 mm) and speed (to 5 km/h) share a
         // rail trajectory (the first one's geometry): the rail-side analogue of the wheel
         // cells' bands.
@@ -494,7 +517,9 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
             ("payload in the wear loads".into(), payload_text(scenario)),
             (
                 "coupling".into(),
-                "wheels wear against the nominal rails; rails against the fleet's initial wheels"
+                "wheels wear against the nominal rails; rails against the fleet's initial wheels \
+                 and the other traffic's wheel classes (at their mean probabilities over the \
+                 horizon)"
                     .into(),
             ),
         ],
@@ -504,6 +529,7 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
         models,
         payload_weights,
         start_sets,
+        rail_wheel_sets,
         vehicle_set,
         set_grids,
         wheel_cells: wheel_cells_by_type,
@@ -517,13 +543,16 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
     })
 }
 
-/// Axle shares of the vehicle types on a track in the reference sample, each type with the
-/// start set of its first vehicle as its wheels.
+/// Axle shares on a track: the fleet's vehicle types from the reference sample, each with
+/// the start set of its first vehicle as its wheels, and the other traffic at its daily rate
+/// over the horizon, split over its wheel classes by their mean probabilities
+/// ([`mean_class_probabilities`]).
 fn traffic_mix(
     scenario: &Scenario,
     reference: &[crate::operation::VehicleHistory],
     cell: &RailCell,
     vehicle_set: &[usize],
+    class_sets: &HashMap<(usize, usize), usize>,
 ) -> Vec<(usize, usize, f64)> {
     let fleet = &scenario.fleet;
     let section = scenario.network.section(cell.section);
@@ -539,14 +568,69 @@ fn traffic_mix(
             .count();
         axles[t] += n as f64 * f64::from(fleet.vehicle_types[t].axles);
     }
-    let total: f64 = axles.iter().sum();
-    (0..axles.len())
+    let mut out: Vec<(usize, usize, f64)> = (0..axles.len())
         .filter(|&t| axles[t] > 0.0)
         .filter_map(|t| {
             let v = fleet.vehicles.iter().position(|v| v.vehicle_type == t)?;
-            Some((t, vehicle_set[v], axles[t] / total))
+            Some((t, vehicle_set[v], axles[t]))
         })
+        .collect();
+    let days = scenario.run.horizon_days as f64;
+    for (o, route) in fleet
+        .other_traffic
+        .iter()
+        .zip(&scenario.other_traffic_routes)
+    {
+        let uses = route
+            .iter()
+            .filter(|t| t.section == cell.section)
+            .map(|t| {
+                usize::from(section.track_use(t.direction) == cell.track)
+                    + usize::from(
+                        o.both_directions
+                            && section.track_use(t.direction.opposite()) == cell.track,
+                    )
+            })
+            .sum::<usize>();
+        if uses == 0 {
+            continue;
+        }
+        let vt = &fleet.vehicle_types[o.vehicle_type];
+        let total = uses as f64 * o.runs_per_day * days * f64::from(vt.axles);
+        let p = mean_class_probabilities(o, days);
+        for (j, pj) in p.iter().enumerate() {
+            if let Some(&set) = class_sets.get(&(o.vehicle_type, j)) {
+                out.push((o.vehicle_type, set, total * pj));
+            }
+        }
+    }
+    let total: f64 = out.iter().map(|m| m.2).sum();
+    out.into_iter()
+        .filter(|m| m.2 > 0.0)
+        .map(|(t, set, a)| (t, set, a / total))
         .collect()
+}
+
+/// An other traffic's wheel-class probabilities averaged over the horizon: its p_j when
+/// fixed or Dirichlet-varying (the Dirichlet's mean), the day-weighted mean of a schedule's
+/// periods. The rail trajectories are shared by all samples and states of one curve depend on
+/// axle passages only, so a mix that changes from day to day enters with its mean.
+fn mean_class_probabilities(o: &crate::fleet::OtherTraffic, days: f64) -> Vec<f64> {
+    match &o.variation {
+        ClassVariation::Fixed | ClassVariation::Dirichlet { .. } => o.class_probabilities.clone(),
+        ClassVariation::Schedule(periods) => {
+            let mut mean = vec![0.0; o.class_probabilities.len()];
+            let whole = days.max(f64::MIN_POSITIVE);
+            for (k, (from, p)) in periods.iter().enumerate() {
+                let to = periods.get(k + 1).map_or(days, |next| next.0).min(days);
+                let span = (to - from.min(days)).max(0.0);
+                for (m, pj) in mean.iter_mut().zip(p) {
+                    *m += pj * span / whole;
+                }
+            }
+            mean
+        }
+    }
 }
 
 fn step_settings(scenario: &Scenario) -> StepSettings {
@@ -699,7 +783,7 @@ fn rail_trajectory<'a>(
                     .collect();
                 RailTraffic {
                     core: load_core(scenario, &p.models[t], state),
-                    wheels: p.start_sets[set].1.clone(),
+                    wheels: p.rail_wheel_sets[set].1.clone(),
                     cases,
                     axle_share: share,
                 }
@@ -917,4 +1001,75 @@ fn progress_bar(show: bool, len: u64) -> indicatif::ProgressBar {
         bar.set_style(style);
     }
     bar
+}
+
+#[cfg(test)]
+mod tests {
+    //! The rails' traffic mix with other traffic: its axle shares are those of the passage
+    //! accounting (`sample::daily_traffic`, which counts the same reference runs and the
+    //! other traffic's daily rate independently of the mix), and an other traffic's share is
+    //! split over its wheel classes by their probabilities.
+
+    use super::*;
+    use crate::fleet::OtherTraffic;
+
+    fn scenario_with_other_traffic() -> Scenario {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let mut s = Scenario::load(&root.join("tests/data/planner/scenario.toml")).unwrap();
+        // A second class (the same new profile under another id), so the split is visible.
+        let mut worn = s.fleet.wheel_classes[0].clone();
+        worn.id = "second".into();
+        s.fleet.wheel_classes.push(worn);
+        s.fleet.other_traffic.push(OtherTraffic {
+            id: "freight".into(),
+            vehicle_type: 0,
+            nodes: vec!["A".into(), "B".into()],
+            runs_per_day: 3.0,
+            both_directions: true,
+            class_probabilities: vec![0.25, 0.75],
+            variation: ClassVariation::Fixed,
+        });
+        let route = s
+            .network
+            .route(&s.fleet.other_traffic[0].nodes, "test")
+            .unwrap();
+        s.other_traffic_routes.push(route);
+        s
+    }
+
+    #[test]
+    fn other_traffic_enters_the_rail_mix_with_its_axles_and_classes() {
+        let s = scenario_with_other_traffic();
+        let options = PlanOptions {
+            samples: 1,
+            seed: 7,
+            threads: Some(1),
+            shard: Shard::WHOLE,
+            max_minutes: None,
+            progress: false,
+        };
+        let p = prepare(&s, &options).unwrap();
+        let days = s.run.horizon_days as usize;
+        let traffic = crate::planner::sample::daily_traffic(&s, &p.reference, days);
+        let line = s.network.section_index("L1").unwrap();
+        let mut checked = 0;
+        for spec in p.rail_specs.iter().filter(|r| r.cell.section == line) {
+            let t = line * 3 + spec.cell.track.index();
+            let all: f64 = traffic.track[t].iter().map(|d| d.0).sum();
+            let other = 3.0 * days as f64 * f64::from(s.fleet.vehicle_types[0].axles);
+            let share =
+                |set: usize| -> f64 { spec.mix.iter().filter(|m| m.1 == set).map(|m| m.2).sum() };
+            let classes = p.start_sets.len();
+            let (first, second) = (share(classes), share(classes + 1));
+            assert!((spec.mix.iter().map(|m| m.2).sum::<f64>() - 1.0).abs() < 1e-12);
+            assert!(
+                (first + second - other / all).abs() < 1e-12,
+                "{:?}",
+                spec.mix
+            );
+            assert!((second - 3.0 * first).abs() < 1e-12, "{:?}", spec.mix);
+            checked += 1;
+        }
+        assert_eq!(checked, 2, "both tracks of the line");
+    }
 }

@@ -25,8 +25,8 @@
 //!   measures are those of the current profile. The wheel that sizes the step moves by the
 //!   whole limit and is refreshed after every step.
 //! * **Rails**: both rails of the representative curve evolve together under the fleet's
-//!   initial wheels (seed 003 §7, the rails see the class mix of the traffic), one rail
-//!   trajectory per distinct curve.
+//!   initial wheels and the other traffic's wheel classes (seed 003 §7, the rails see the
+//!   class mix of the traffic), one rail trajectory per distinct curve.
 //! * **Tracing**: with the environment variable `RAILWEAR_TRACE` set, every step is logged
 //!   to stderr (distance, evaluations, reused solves) — to see where a long forecast spends
 //!   its time.
