@@ -119,7 +119,7 @@ fn cell_benches(c: &mut Criterion) {
             cant_m,
             speed_mps: speed_kmh / 3.6,
             leading: LeadingEnd::One,
-            friction: 0.35,
+            friction: [0.35; 2],
             track_section,
             payload_state: 0,
         };

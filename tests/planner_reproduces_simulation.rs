@@ -208,7 +208,7 @@ fn the_planner_reproduces_the_single_section_simulation_with_inputs_fixed() {
             cant_m: 0.060,
             speed_mps: 60.0 / 3.6,
             leading: LeadingEnd::One,
-            friction: 0.35,
+            friction: [0.35; 2],
             track_section: None,
             payload_state: 0,
         },
@@ -312,7 +312,7 @@ fn with_time_domain_loads_the_planner_reproduces_railwear_simulate() {
         cant_m: 0.060,
         speed_mps: 60.0 / 3.6,
         leading: LeadingEnd::One,
-        friction: 0.35,
+        friction: [0.35; 2],
         track_section: Some(0),
         payload_state: 0,
     };

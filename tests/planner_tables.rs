@@ -53,7 +53,7 @@ fn narrow_tables_give_the_same_coach_loads() {
         cant_m: 0.08,
         speed_mps: 70.0 / 3.6,
         leading: LeadingEnd::One,
-        friction: 0.3,
+        friction: [0.3; 2],
         track_section: None,
         payload_state: 0,
     };
@@ -67,7 +67,7 @@ fn narrow_tables_give_the_same_tram_loads() {
         cant_m: 0.0,
         speed_mps: 14.0 / 3.6,
         leading: LeadingEnd::Two,
-        friction: 0.3,
+        friction: [0.3; 2],
         track_section: None,
         payload_state: 0,
     };

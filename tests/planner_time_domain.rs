@@ -77,7 +77,7 @@ impl Cell {
             cant_m: 0.060,
             speed_mps: 60.0 / 3.6,
             leading: LeadingEnd::One,
-            friction: 0.35,
+            friction: [0.35; 2],
             track_section,
             payload_state: 0,
         }

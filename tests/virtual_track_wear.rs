@@ -196,7 +196,7 @@ fn two_radii_in_one_class_weighted_against_direct_loads() {
                 cant_m,
                 speed_mps,
                 leading: LeadingEnd::One,
-                friction: mu,
+                friction: [mu; 2],
                 track_section: None,
                 payload_state: 0,
             };

@@ -108,7 +108,9 @@ pub enum LubricationKind {
 /// Friction collective of a rail: the two of seed 001 §4.3 (lubricated 0.10/0.15/0.20, dry
 /// 0.25/0.35/0.45, weights 1/6, 2/3, 1/6). The values belong to the planner; the network
 /// only says which collective applies.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, serde::Serialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Deserialize, serde::Serialize,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum FrictionClass {
     Dry,

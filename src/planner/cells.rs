@@ -21,7 +21,7 @@
 
 use std::collections::BTreeMap;
 
-use crate::network::{Direction, Network, TrackUse};
+use crate::network::{Direction, FrictionClass, Network, TrackUse};
 use crate::operation::{curve_class_of, LeadingEnd, VehicleHistory};
 
 // Radius bins are the curve bands of wheel km (`CURVE_BANDS_M`, doubling from 50 m): each
@@ -46,6 +46,8 @@ pub struct WheelCell {
     pub leading: LeadingEnd,
     /// Rail profile files left and right of the direction of travel.
     pub rails: [std::path::PathBuf; 2],
+    /// Friction classes of those rails (which value of a friction state applies).
+    pub friction_classes: [FrictionClass; 2],
     /// Share of the type's total distance run in this cell.
     pub share: f64,
     /// The section that contributes most of the cell's length (the first of equals): its
@@ -56,6 +58,7 @@ pub struct WheelCell {
 #[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord)]
 struct CellKey {
     rails: [std::path::PathBuf; 2],
+    friction_classes: [FrictionClass; 2],
     radius_bin: i32,
     left: bool,
     leading_two: bool,
@@ -111,6 +114,7 @@ pub fn wheel_cells(
         let section = network.section(index as usize);
         let speed = section.speed_mps(direction);
         let rails = travel_rails(section, direction);
+        let friction_classes = travel_friction_classes(section, direction);
         for p in section.pieces() {
             let length = count * p.length_m;
             total += length;
@@ -122,6 +126,7 @@ pub fn wheel_cells(
             let k = p.curvature_along(direction);
             let key = CellKey {
                 rails: rails.clone(),
+                friction_classes,
                 radius_bin: if wide {
                     STRAIGHT_BIN
                 } else {
@@ -165,6 +170,7 @@ pub fn wheel_cells(
                     LeadingEnd::One
                 },
                 rails: key.rails.clone(),
+                friction_classes: key.friction_classes,
                 share: s.length / total,
                 section: s.main_section.1 as usize,
             }
@@ -181,6 +187,18 @@ pub fn travel_rails(
     match direction {
         Direction::Forward => [left.profile.clone(), right.profile.clone()],
         Direction::Reverse => [right.profile.clone(), left.profile.clone()],
+    }
+}
+
+/// Friction classes of the rails left and right of the direction of travel.
+pub fn travel_friction_classes(
+    section: &crate::network::TrackSection,
+    direction: Direction,
+) -> [FrictionClass; 2] {
+    let [left, right] = &section.rails;
+    match direction {
+        Direction::Forward => [left.friction_class, right.friction_class],
+        Direction::Reverse => [right.friction_class, left.friction_class],
     }
 }
 

@@ -20,9 +20,11 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use crate::fleet::{ClassVariation, InitialProfile};
-use crate::network::{Direction, RailSide, TrackUse};
+use crate::network::{Direction, FrictionClass, RailSide, TrackUse};
 use crate::operation::{LeadingEnd, SampleSettings};
-use crate::planner::cells::{rail_cells, travel_rails, wheel_cells, RailCell, REFERENCE_SAMPLE};
+use crate::planner::cells::{
+    rail_cells, travel_friction_classes, travel_rails, wheel_cells, RailCell, REFERENCE_SAMPLE,
+};
 use crate::planner::load_core::LoadCore;
 use crate::planner::prewarm::prewarm;
 use crate::planner::quasi_static::{models_at_payload_states, CurveCase, QuasiStaticCore};
@@ -138,6 +140,7 @@ struct WeightedCellSpec {
     speed_mps: f64,
     leading: LeadingEnd,
     rails: Rails,
+    friction_classes: [FrictionClass; 2],
     share: f64,
     /// Section whose irregularities stand for the cell's (time-domain loads).
     section: usize,
@@ -148,6 +151,7 @@ struct WeightedCellSpec {
 struct RailSpec {
     cell: RailCell,
     rails: Rails,
+    friction_classes: [FrictionClass; 2],
     grids: [ProfileGrid; 2],
     /// (vehicle type, rail wheel set used as its wheels, axle share).
     mix: Vec<(usize, usize, f64)>,
@@ -336,6 +340,7 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
                 speed_mps: c.speed_mps,
                 leading: c.leading,
                 rails: rails_of(&mut files, &c.rails, gauge_of(0))?,
+                friction_classes: c.friction_classes,
                 share: c.share,
                 section: c.section,
             });
@@ -365,6 +370,7 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
     for cell in rail_cells(&scenario.network, &reference.histories) {
         let section = scenario.network.section(cell.section);
         let paths = travel_rails(section, cell.direction);
+        let friction_classes = travel_friction_classes(section, cell.direction);
         let rails = rails_of(&mut files, &paths, gauge_of(cell.section))?;
         let mix = traffic_mix(
             scenario,
@@ -383,7 +389,7 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
             LoadModel::QuasiStatic => None,
         };
         let key = format!(
-            "{own_track:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}",
+            "{own_track:?}|{friction_classes:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}",
             cell.radius_m
                 .map(|r| (crate::operation::curve_class_of(r.abs()), r > 0.0)),
             (cell.cant_m / 0.010).round() as i64,
@@ -405,6 +411,7 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
                 rail_specs.push(RailSpec {
                     cell,
                     rails: rails.clone(),
+                    friction_classes,
                     grids,
                     mix,
                 });
@@ -449,12 +456,13 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
         sampled_inputs: vec![
             "operation history per sample (semi-Markov routing, sojourns, payloads)".into(),
             format!(
-                "friction state per sample from the collective {}",
+                "friction state per sample from the collective {}{}",
                 p.friction
                     .iter()
                     .map(|(m, w)| format!("μ {m:.2} (p {w:.2})"))
                     .collect::<Vec<_>>()
-                    .join(", ")
+                    .join(", "),
+                lubricated_text(scenario)
             ),
             format!(
                 "wear-coefficient factor per sample, log-normal, median 1, log-sd {}",
@@ -674,7 +682,6 @@ fn build_trajectories<'a>(
 ) -> Result<Trajectories<'a>, PlannerError> {
     let steps = step_settings(scenario);
     let states = scenario.planner.load_states();
-    let friction = &scenario.planner.friction;
     let wheels = p
         .start_sets
         .iter()
@@ -683,7 +690,6 @@ fn build_trajectories<'a>(
             states
                 .iter()
                 .map(|&state| {
-                    let mu = friction[state.friction].0;
                     let payload = &p.payload_weights[*t];
                     let cells = p.wheel_cells[*t]
                         .iter()
@@ -694,7 +700,9 @@ fn build_trajectories<'a>(
                                     cant_m: c.cant_m,
                                     speed_mps: c.speed_mps,
                                     leading: c.leading,
-                                    friction: mu,
+                                    friction: scenario
+                                        .planner
+                                        .friction_on(c.friction_classes, state),
                                     track_section: Some(c.section),
                                     payload_state: k,
                                 },
@@ -745,7 +753,7 @@ fn rail_trajectory<'a>(
     state: LoadState,
     steps: StepSettings,
 ) -> Result<RailTrajectory<'a>, PlannerError> {
-    let mu = scenario.planner.friction[state.friction].0;
+    let friction = scenario.planner.friction_on(spec.friction_classes, state);
     // Straight sections wear under time-domain loads only (steady curving has no creepage
     // there); their cell track is straight.
     let radius = match (spec.cell.radius_m, scenario.planner.loads) {
@@ -772,7 +780,7 @@ fn rail_trajectory<'a>(
                                     cant_m: spec.cell.cant_m,
                                     speed_mps: spec.cell.speed_mps,
                                     leading,
-                                    friction: mu,
+                                    friction,
                                     track_section: Some(spec.cell.section),
                                     payload_state: k,
                                 },
@@ -816,6 +824,29 @@ fn loads_text(loads: &LoadModel) -> String {
             t.lead_in_m, t.transition_m, t.settle_m, t.window_m, t.sample_step_m
         ),
     }
+}
+
+/// The lubricated rails' values of the friction states, if the network has any.
+fn lubricated_text(scenario: &Scenario) -> String {
+    let lubricated = scenario
+        .network
+        .sections()
+        .iter()
+        .flat_map(|s| &s.rails)
+        .any(|r| r.friction_class == FrictionClass::Lubricated);
+    if !lubricated {
+        return String::new();
+    }
+    format!(
+        "; on rails of friction class \"lubricated\" the same states take μ {}",
+        scenario
+            .planner
+            .lubricated_friction
+            .iter()
+            .map(|m| format!("{m:.2}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    )
 }
 
 /// The summary's line on the payload states of the wear loads.

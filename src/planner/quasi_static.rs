@@ -164,7 +164,8 @@ pub struct CurveCase {
     pub cant_m: f64,
     pub speed_mps: f64,
     pub leading: LeadingEnd,
-    pub friction: f64,
+    /// Coefficient of friction on the rails left and right of travel.
+    pub friction: [f64; 2],
     /// Network section whose track irregularities a time-domain run of the cell sees
     /// ([`crate::planner::time_domain`]); `None`: ideal track. Steady curving ignores it.
     pub track_section: Option<usize>,
@@ -257,7 +258,8 @@ impl<'a> QuasiStaticCore<'a> {
                     geometry[fleet_wheel(axles, p, side, case.leading)].clone();
             }
         }
-        let settings = DynamicsSettings::new(case.speed_mps, case.friction);
+        let mut settings = DynamicsSettings::new(case.speed_mps, case.friction[0]);
+        settings.friction = case.friction;
         let provider_err = |e: &dyn std::fmt::Display| EvolutionError::Provider(e.to_string());
         let contacts = vehicle_contacts(&model, rails, settings.material, &mut self.cache)
             .map_err(|e| provider_err(&e))?;

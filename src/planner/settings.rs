@@ -17,8 +17,9 @@
 //! payload_states = 1                       # load-factor states per cell (1: the mean)
 //!
 //! [planner.friction]                       # friction collective, one state per sample
-//! values = [0.25, 0.30, 0.40]
+//! values = [0.25, 0.30, 0.40]              # on rails of friction class "dry"
 //! weights = [0.25, 0.50, 0.25]
+//! lubricated_values = [0.10, 0.15, 0.20]   # the same states on "lubricated" rails
 //!
 //! [planner.wear_coefficient]               # multiplier on the law's coefficients
 //! log_sd = 0.2                             # log-normal, median 1 (0 = fixed)
@@ -27,7 +28,12 @@
 //! * **Friction** (seed 001 §4.3 runs its curves with a collective of friction values and
 //!   weights): each sample draws one state of the collective for the whole horizon — the
 //!   year-to-year spread of adhesion conditions (a wet or a dry year), not the daily one,
-//!   which the weights of a single state would average out.
+//!   which the weights of a single state would average out. A rail's friction class
+//!   (network file: `friction_class = "dry" | "lubricated"`) picks the value of that state:
+//!   `values` on dry rails, `lubricated_values` on lubricated ones, state by state (a wet
+//!   year is wet on both). Seed 001 §4.3's collectives are dry 0.25/0.35/0.45 and lubricated
+//!   0.10/0.15/0.20; without `lubricated_values`, three states take the latter, any other
+//!   count its middle value 0.15 in every state.
 //! * **Wear coefficient**: the laws' coefficients are uncertain by a factor (seed 003 §5
 //!   reports wear-map coefficients scattered over a factor ≈ 2 between tests); a log-normal
 //!   multiplier with median 1 and the given standard deviation of its logarithm. Since every
@@ -66,6 +72,7 @@ use std::path::Path;
 
 use serde::Deserialize;
 
+use crate::network::FrictionClass;
 use crate::wear::{StepStrategy, WearLaw};
 
 /// `[planner]` as written.
@@ -250,6 +257,8 @@ pub enum WheelPositions {
 pub struct FrictionSpec {
     pub values: Vec<f64>,
     pub weights: Vec<f64>,
+    #[serde(default)]
+    pub lubricated_values: Option<Vec<f64>>,
 }
 
 /// `[planner.wear_coefficient]`.
@@ -278,8 +287,10 @@ pub struct PlannerSettings {
     pub step: StepStrategy,
     pub wheel_nodes: usize,
     pub rail_nodes: usize,
-    /// Friction states (coefficient, probability), probabilities summing to 1.
+    /// Friction states (coefficient on dry rails, probability), probabilities summing to 1.
     pub friction: Vec<(f64, f64)>,
+    /// Coefficient of each friction state on lubricated rails.
+    pub lubricated_friction: Vec<f64>,
     pub wear_log_sd: f64,
     pub wheel_positions: WheelPositions,
     pub step_depth: StepDepth,
@@ -291,6 +302,9 @@ pub struct PlannerSettings {
 /// Dry wheel–rail friction of seed 001 (μ 0.3 on dry rail in its GENSYS runs) with a
 /// lower (0.25, damp) and a higher (0.4, very dry) state; weights assumed (1/4, 1/2, 1/4).
 const DEFAULT_FRICTION: [(f64, f64); 3] = [(0.25, 0.25), (0.30, 0.5), (0.40, 0.25)];
+/// Seed 001 §4.3's lubricated collective (0.10, 0.15, 0.20), paired state by state with three
+/// dry states; its middle value for any other count.
+const LUBRICATED_FRICTION: [f64; 3] = [0.10, 0.15, 0.20];
 /// Default spread of the wear coefficient: log-sd 0.2 (a factor 1.5 at ±2σ), assumed
 /// (seed 003 §5 gives a scatter, not a distribution).
 const DEFAULT_WEAR_LOG_SD: f64 = 0.2;
@@ -364,6 +378,19 @@ impl PlannerSettings {
             }
             None => DEFAULT_FRICTION.to_vec(),
         };
+        let lubricated_friction = match spec
+            .friction
+            .as_ref()
+            .and_then(|f| f.lubricated_values.as_ref())
+        {
+            Some(v) => {
+                check_lubricated(v, friction.len())
+                    .map_err(|(key, value, reason)| err(key, value, &reason))?;
+                v.clone()
+            }
+            None if friction.len() == LUBRICATED_FRICTION.len() => LUBRICATED_FRICTION.to_vec(),
+            None => vec![LUBRICATED_FRICTION[1]; friction.len()],
+        };
         let wear_log_sd = spec
             .wear_coefficient
             .map_or(DEFAULT_WEAR_LOG_SD, |w| w.log_sd);
@@ -393,6 +420,7 @@ impl PlannerSettings {
             wheel_nodes,
             rail_nodes,
             friction,
+            lubricated_friction,
             wear_log_sd,
             wheel_positions: spec.wheel_positions,
             step_depth: spec.step_depth,
@@ -416,6 +444,14 @@ impl PlannerSettings {
                 })
             })
             .collect()
+    }
+
+    /// Coefficients of friction of load state `state` on rails of `classes` (left, right).
+    pub fn friction_on(&self, classes: [FrictionClass; 2], state: LoadState) -> [f64; 2] {
+        classes.map(|c| match c {
+            FrictionClass::Dry => self.friction[state.friction].0,
+            FrictionClass::Lubricated => self.lubricated_friction[state.friction],
+        })
     }
 
     /// Index of (friction state, realisation) in [`Self::load_states`].
@@ -452,6 +488,27 @@ fn check_snapshots(days: &[f64], horizon: f64) -> Result<Vec<f64>, String> {
 }
 
 type FieldError = (&'static str, String, String);
+
+fn check_lubricated(values: &[f64], states: usize) -> Result<(), FieldError> {
+    if values.len() != states {
+        return Err((
+            "friction.lubricated_values",
+            format!("{values:?}"),
+            format!("needs one value per friction state ({states} values)"),
+        ));
+    }
+    if let Some(v) = values
+        .iter()
+        .find(|v| !(v.is_finite() && **v > 0.0 && **v <= 1.0))
+    {
+        return Err((
+            "friction.lubricated_values",
+            v.to_string(),
+            "friction coefficients must lie in (0, 1]".into(),
+        ));
+    }
+    Ok(())
+}
 
 fn check_friction(f: &FrictionSpec) -> Result<Vec<(f64, f64)>, FieldError> {
     if f.values.is_empty() || f.values.len() != f.weights.len() {

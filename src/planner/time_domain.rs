@@ -186,7 +186,8 @@ impl<'a> TimeDomainCore<'a> {
                     geometry[fleet_wheel(axles, p, side, case.leading)].clone();
             }
         }
-        let settings = DynamicsSettings::new(case.speed_mps, case.friction);
+        let mut settings = DynamicsSettings::new(case.speed_mps, case.friction[0]);
+        settings.friction = case.friction;
         let provider_err = |e: &dyn std::fmt::Display| EvolutionError::Provider(e.to_string());
         let contacts = vehicle_contacts(&model, rails, settings.material, &mut self.cache)
             .map_err(|e| provider_err(&e))?;

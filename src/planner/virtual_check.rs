@@ -467,7 +467,7 @@ impl WearCheck {
                         cant_m: s.cant_m,
                         speed_mps: s.speed_mps,
                         leading: LeadingEnd::One,
-                        friction: mu,
+                        friction: [mu; 2],
                         track_section: None,
                         payload_state: 0,
                     };
