@@ -18,6 +18,7 @@ use std::path::{Path, PathBuf};
 use railwear::operation::LeadingEnd;
 use railwear::planner::engine::{plan, PlanOptions};
 use railwear::planner::quasi_static::{model_at_mean_payload, CurveCase, QuasiStaticCore};
+use railwear::planner::record::SampleOutcome;
 use railwear::planner::sample::draw_realisation;
 use railwear::planner::settings::{LoadModel, TimeDomainSettings};
 use railwear::planner::time_domain::TimeDomainCore;
@@ -267,7 +268,7 @@ fn samples_draw_the_realisations_uniformly() {
 }
 
 /// Four samples over two realisations, 1 and 2 threads: the same records (inputs, measures,
-/// profiles), bit for bit.
+/// profiles), bit for bit; and the realisation alone makes samples differ.
 #[test]
 fn time_domain_forecasts_do_not_depend_on_the_thread_count() {
     let mut s = scenario();
@@ -300,6 +301,32 @@ fn time_domain_forecasts_do_not_depend_on_the_thread_count() {
     eprintln!("realisations drawn: {drawn:?}");
     assert!(drawn.iter().all(|r| matches!(r, Some(0 | 1))));
     assert!(one == two, "1 and 2 threads differ");
+    // The realisation is the only input that varies (one friction state, no wear-coefficient
+    // spread, a deterministic route): samples of one realisation agree exactly, samples of
+    // different realisations do not — the spread of the forecast is the realisations'.
+    let final_sd = |r: &railwear::planner::record::SampleRecord| -> Vec<f64> {
+        match &r.outcome {
+            SampleOutcome::Done(o) => o
+                .wheel_measures
+                .iter()
+                .filter(|m| m.snapshot == 1)
+                .map(|m| m.sd_m)
+                .collect(),
+            SampleOutcome::Failed(f) => panic!("sample {} failed: {f:?}", r.sample),
+        }
+    };
+    for a in &one {
+        for b in &one {
+            let same = a.inputs.irregularity_realisation == b.inputs.irregularity_realisation;
+            assert_eq!(
+                final_sd(a) == final_sd(b),
+                same,
+                "samples {} and {}",
+                a.sample,
+                b.sample
+            );
+        }
+    }
 }
 
 /// `loads.realisations = 0` and an unknown load model stop the scenario, naming the key.
