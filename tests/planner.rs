@@ -2,6 +2,8 @@
 //! R 400 m curve, 6 days, 3 samples): identical bytes for any thread count and for merged
 //! shards, reprofiling bookkeeping, variance against input spread, bad input.
 
+mod common;
+
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -183,25 +185,13 @@ fn variance_shrinks_when_the_input_spread_is_removed() {
 /// A bad `[planner]` value stops the scenario before any sample, naming file and key.
 #[test]
 fn an_invalid_planner_table_is_rejected_by_name() {
-    let dir = std::env::temp_dir().join(format!("railwear-planner-bad-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let text = std::fs::read_to_string(root("tests/data/planner/scenario.toml"))
-        .unwrap()
-        .replace("weights = [0.5, 0.5]", "weights = [0.5]")
-        .replace(
-            "\"network.toml\"",
-            &format!("{:?}", root("tests/data/planner/network.toml")),
-        )
-        .replace(
-            "\"fleet.toml\"",
-            &format!("{:?}", root("tests/data/planner/fleet.toml")),
-        );
-    let file = dir.join("bad.toml");
-    std::fs::write(&file, text).unwrap();
-    let err = Scenario::load(&file).unwrap_err().to_string();
+    let (_, err) = common::rejected_scenario_variant(
+        "tests/data/planner/scenario.toml",
+        &[("weights = [0.5, 0.5]", "weights = [0.5]")],
+        "planner-bad",
+    );
     assert!(
         err.contains("bad.toml") && err.contains("planner.friction.weights"),
         "{err}"
     );
-    std::fs::remove_dir_all(&dir).ok();
 }

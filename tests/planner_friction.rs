@@ -10,6 +10,8 @@
 //! * Settings: three states without `lubricated_values` take seed 001's lubricated
 //!   collective; a list of the wrong length is rejected by name.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 use railwear::contact::Side;
@@ -17,7 +19,6 @@ use railwear::network::FrictionClass;
 use railwear::operation::LeadingEnd;
 use railwear::planner::quasi_static::{model_at_mean_payload, CurveCase, QuasiStaticCore};
 use railwear::planner::settings::LoadState;
-use railwear::profile::io::{read_profile, ReadOptions};
 use railwear::profile::{Profile, ProfileKind};
 use railwear::scenario::Scenario;
 use railwear::vehicle::setup::Rails;
@@ -29,11 +30,7 @@ fn root(rel: &str) -> PathBuf {
 }
 
 fn read(rel: &str, kind: ProfileKind) -> Profile {
-    let options = ReadOptions {
-        kind: Some(kind),
-        ..Default::default()
-    };
-    read_profile(&root(rel), options).unwrap().profile
+    common::read_repo_profile(rel, kind)
 }
 
 fn total(load: &WearLoad) -> f64 {
@@ -101,31 +98,16 @@ fn friction_classes_pick_their_values_of_a_state() {
 
 #[test]
 fn lubricated_values_of_the_wrong_length_are_rejected_by_name() {
-    let dir = std::env::temp_dir().join(format!("railwear-lub-bad-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let text = std::fs::read_to_string(root("tests/data/planner/scenario.toml"))
-        .unwrap()
-        .replace(
+    let (_, err) = common::rejected_scenario_variant(
+        "tests/data/planner/scenario.toml",
+        &[(
             "weights = [0.5, 0.5]",
             "weights = [0.5, 0.5]\nlubricated_values = [0.1]",
-        )
-        .replace(
-            "\"network.toml\"",
-            &format!("{:?}", root("tests/data/planner/network.toml")),
-        )
-        .replace(
-            "\"fleet.toml\"",
-            &format!("{:?}", root("tests/data/planner/fleet.toml")),
-        );
-    let file = dir.join("bad.toml");
-    std::fs::write(&file, text).unwrap();
-    let err = match Scenario::load(&file) {
-        Ok(_) => panic!("a short lubricated_values accepted"),
-        Err(e) => e.to_string(),
-    };
+        )],
+        "lubricated-bad",
+    );
     assert!(
         err.contains("bad.toml") && err.contains("planner.friction.lubricated_values"),
         "{err}"
     );
-    std::fs::remove_dir_all(&dir).ok();
 }

@@ -14,6 +14,8 @@
 
 use std::path::{Path, PathBuf};
 
+mod common;
+
 use railwear::planner::quasi_static::payload_states;
 use railwear::scenario::Scenario;
 
@@ -84,28 +86,13 @@ fn the_states_keep_the_mean_and_span_the_distribution() {
 
 #[test]
 fn zero_payload_states_are_rejected_by_name() {
-    let dir = std::env::temp_dir().join(format!("railwear-payload-bad-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let text = std::fs::read_to_string(root("tests/data/planner/scenario.toml"))
-        .unwrap()
-        .replace("rail_nodes = 200", "rail_nodes = 200\npayload_states = 0")
-        .replace(
-            "\"network.toml\"",
-            &format!("{:?}", root("tests/data/planner/network.toml")),
-        )
-        .replace(
-            "\"fleet.toml\"",
-            &format!("{:?}", root("tests/data/planner/fleet.toml")),
-        );
-    let file = dir.join("bad.toml");
-    std::fs::write(&file, text).unwrap();
-    let err = match Scenario::load(&file) {
-        Ok(_) => panic!("payload_states = 0 accepted"),
-        Err(e) => e.to_string(),
-    };
+    let (_, err) = common::rejected_scenario_variant(
+        "tests/data/planner/scenario.toml",
+        &[("rail_nodes = 200", "rail_nodes = 200\npayload_states = 0")],
+        "payload-bad",
+    );
     assert!(
         err.contains("bad.toml") && err.contains("planner.payload_states"),
         "{err}"
     );
-    std::fs::remove_dir_all(&dir).ok();
 }

@@ -30,7 +30,9 @@ use railwear::planner::engine::{plan, PlanOptions};
 use railwear::planner::quasi_static::{
     model_at_mean_payload, CellLoads, CurveCase, QuasiStaticCore,
 };
-use railwear::planner::record::{PlanResult, ProfileGrid, SampleOutcome, SampleOutput};
+use railwear::planner::record::{
+    PlanResult, ProfileGrid, SampleOutcome, SampleOutput, SampleRecord,
+};
 use railwear::planner::settings::{LoadModel, TimeDomainSettings};
 use railwear::planner::time_domain::{CellTrackLayout, TimeDomainCore};
 use railwear::planner::Shard;
@@ -163,13 +165,8 @@ fn assert_matches(result: &PlanResult, out: &SampleOutput, snapshots: &[Snapshot
     assert!(worst_depth < 1e-9, "depths differ by {worst_depth:e} m");
 }
 
-fn lerp(a: f64, b: f64, f: f64) -> f64 {
-    a + (b - a) * f
-}
-
-#[test]
-fn the_planner_reproduces_the_single_section_simulation_with_inputs_fixed() {
-    let scenario = Scenario::load(&root("tests/data/planner_exact/scenario.toml")).unwrap();
+/// The scenario's one sample on one thread.
+fn plan_one_sample(scenario: &Scenario) -> PlanResult {
     let options = PlanOptions {
         samples: 1,
         seed: 11,
@@ -178,13 +175,27 @@ fn the_planner_reproduces_the_single_section_simulation_with_inputs_fixed() {
         max_minutes: None,
         progress: false,
     };
-    let result = plan(&scenario, &options).unwrap();
-    let record = &result.records[0];
-    assert_eq!(record.inputs.wear_factor, 1.0);
-    let out = match &record.outcome {
+    plan(scenario, &options).unwrap()
+}
+
+fn done(record: &SampleRecord) -> &SampleOutput {
+    match &record.outcome {
         SampleOutcome::Done(o) => o,
         SampleOutcome::Failed(f) => panic!("the sample failed: {f:?}"),
-    };
+    }
+}
+
+fn lerp(a: f64, b: f64, f: f64) -> f64 {
+    a + (b - a) * f
+}
+
+#[test]
+fn the_planner_reproduces_the_single_section_simulation_with_inputs_fixed() {
+    let scenario = Scenario::load(&root("tests/data/planner_exact/scenario.toml")).unwrap();
+    let result = plan_one_sample(&scenario);
+    let record = &result.records[0];
+    assert_eq!(record.inputs.wear_factor, 1.0);
+    let out = done(record);
 
     // The deterministic simulation of the ring's curve.
     let settings = &scenario.planner;
@@ -215,12 +226,29 @@ fn the_planner_reproduces_the_single_section_simulation_with_inputs_fixed() {
         axles: model.wheelsets.len(),
         last: None,
     };
+    let snapshots = evolve_past_the_planner(&mut provider, &wheel, &rail, &scenario, out, 2000e3);
+    assert!(snapshots.len() > 5, "{} steps only", snapshots.len());
+    assert_matches(&result, out, &snapshots);
+}
+
+/// The evolution driver on `provider` beyond the planner's last reading (so that no step of
+/// the compared range is cut short by the end of the run), after checking the coach ran
+/// more than `least_m`.
+fn evolve_past_the_planner(
+    provider: &mut dyn WearLoadProvider,
+    wheel: &Profile,
+    rail: &Profile,
+    scenario: &Scenario,
+    out: &SampleOutput,
+    least_m: f64,
+) -> Vec<Snapshot> {
     let reached = out
         .wheel_measures
         .iter()
         .map(|m| m.distance_since_turning_m)
         .fold(0.0, f64::max);
-    assert!(reached > 2000e3, "the coach ran {} km", reached / 1e3);
+    assert!(reached > least_m, "the coach ran {} km", reached / 1e3);
+    let settings = &scenario.planner;
     let evolution = EvolutionSettings {
         step: settings.step,
         smoothing: Smoothing::default(),
@@ -228,12 +256,7 @@ fn the_planner_reproduces_the_single_section_simulation_with_inputs_fixed() {
         rail_nodes: settings.rail_nodes,
         max_steps: 10_000,
     };
-    // Beyond the planner's last reading, so that no step of the compared range is cut short
-    // by the end of the run.
-    let snapshots = evolve_wheel(&mut provider, &wheel, &rail, 2.0 * reached, &evolution).unwrap();
-    assert!(snapshots.len() > 5, "{} steps only", snapshots.len());
-
-    assert_matches(&result, out, &snapshots);
+    evolve_wheel(provider, wheel, rail, 2.0 * reached, &evolution).unwrap()
 }
 
 /// The time-domain core of one cell with one profile on every wheel, as [`SteadyCurve`].
@@ -276,21 +299,10 @@ impl WearLoadProvider for CellRun<'_> {
 fn with_time_domain_loads_the_planner_reproduces_railwear_simulate() {
     let scenario =
         Scenario::load(&root("tests/data/planner_exact_dynamics/scenario.toml")).unwrap();
-    let options = PlanOptions {
-        samples: 1,
-        seed: 11,
-        threads: Some(1),
-        shard: Shard::WHOLE,
-        max_minutes: None,
-        progress: false,
-    };
-    let result = plan(&scenario, &options).unwrap();
+    let result = plan_one_sample(&scenario);
     let record = &result.records[0];
     assert_eq!(record.inputs.irregularity_realisation, Some(0));
-    let out = match &record.outcome {
-        SampleOutcome::Done(o) => o,
-        SampleOutcome::Failed(f) => panic!("the sample failed: {f:?}"),
-    };
+    let out = done(record);
     let settings = &scenario.planner;
     let LoadModel::TimeDomain(td) = settings.loads else {
         panic!("the scenario has time-domain loads")
@@ -334,20 +346,7 @@ fn with_time_domain_loads_the_planner_reproduces_railwear_simulate() {
         case,
         axles: model.wheelsets.len(),
     };
-    let reached = out
-        .wheel_measures
-        .iter()
-        .map(|m| m.distance_since_turning_m)
-        .fold(0.0, f64::max);
-    assert!(reached > 500e3, "the coach ran {} km", reached / 1e3);
-    let evolution = EvolutionSettings {
-        step: settings.step,
-        smoothing: Smoothing::default(),
-        wheel_nodes: settings.wheel_nodes,
-        rail_nodes: settings.rail_nodes,
-        max_steps: 10_000,
-    };
-    let snapshots = evolve_wheel(&mut provider, &wheel, &rail, 2.0 * reached, &evolution).unwrap();
+    let snapshots = evolve_past_the_planner(&mut provider, &wheel, &rail, &scenario, out, 500e3);
     assert!(snapshots.len() > 3, "{} steps only", snapshots.len());
     assert_matches(&result, out, &snapshots);
 

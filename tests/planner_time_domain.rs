@@ -13,6 +13,8 @@
 //!   curve;
 //! * a bad `loads` table is rejected by name.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 use railwear::operation::LeadingEnd;
@@ -23,7 +25,6 @@ use railwear::planner::sample::draw_realisation;
 use railwear::planner::settings::{LoadModel, TimeDomainSettings};
 use railwear::planner::time_domain::TimeDomainCore;
 use railwear::planner::Shard;
-use railwear::profile::io::{read_profile, ReadOptions};
 use railwear::profile::{Profile, ProfileKind};
 use railwear::scenario::Scenario;
 use railwear::vehicle::setup::Rails;
@@ -35,11 +36,7 @@ fn root(rel: &str) -> PathBuf {
 }
 
 fn read(rel: &str, kind: ProfileKind) -> Profile {
-    let options = ReadOptions {
-        kind: Some(kind),
-        ..Default::default()
-    };
-    read_profile(&root(rel), options).unwrap().profile
+    common::read_repo_profile(rel, kind)
 }
 
 fn scenario() -> Scenario {
@@ -332,33 +329,22 @@ fn time_domain_forecasts_do_not_depend_on_the_thread_count() {
 /// `loads.realisations = 0` and an unknown load model stop the scenario, naming the key.
 #[test]
 fn a_bad_loads_table_is_rejected_by_name() {
-    let dir = std::env::temp_dir().join(format!("railwear-td-bad-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let text = std::fs::read_to_string(root("tests/data/planner_exact_dynamics/scenario.toml"))
-        .unwrap()
-        .replace(
-            "\"../planner_exact/network.toml\"",
-            &format!("{:?}", root("tests/data/planner_exact/network.toml")),
-        )
-        .replace(
-            "\"../planner_exact/fleet.toml\"",
-            &format!("{:?}", root("tests/data/planner_exact/fleet.toml")),
-        );
-    for (bad, key) in [
-        ("realisations = 1 }", "planner.loads.realisations"),
-        ("model = \"time_domain\"", "loads"),
+    let file = "tests/data/planner_exact_dynamics/scenario.toml";
+    for (from, to, key, test) in [
+        (
+            "realisations = 1 }",
+            "realisations = 0 }",
+            "planner.loads.realisations",
+            "td-bad-realisations",
+        ),
+        (
+            "model = \"time_domain\"",
+            "model = \"finite_elements\"",
+            "loads",
+            "td-bad-model",
+        ),
     ] {
-        let replacement = match key {
-            "loads" => "model = \"finite_elements\"",
-            _ => "realisations = 0 }",
-        };
-        let file = dir.join("bad.toml");
-        std::fs::write(&file, text.replace(bad, replacement)).unwrap();
-        let err = match Scenario::load(&file) {
-            Ok(_) => panic!("{replacement} accepted"),
-            Err(e) => e.to_string(),
-        };
+        let (_, err) = common::rejected_scenario_variant(file, &[(from, to)], test);
         assert!(err.contains("bad.toml") && err.contains(key), "{err}");
     }
-    std::fs::remove_dir_all(&dir).ok();
 }

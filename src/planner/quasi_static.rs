@@ -127,6 +127,51 @@ pub fn models_at_payload_states(
         .collect()
 }
 
+/// A cell's vehicle: the model at the case's payload state with the geometry profiles on its
+/// wheels (fleet order, the case's leading end), the case's dynamics settings (speed,
+/// friction per rail) and the contact tables.
+pub(crate) struct CellVehicle {
+    pub model: VehicleModel,
+    pub settings: DynamicsSettings,
+    pub contacts: crate::vehicle::VehicleContacts,
+}
+
+/// [`CellVehicle`] of `case` (shared by the steady-curving and the time-domain core).
+pub(crate) fn cell_vehicle(
+    models: &[VehicleModel],
+    wheels: &[Profile],
+    geometry: &[Profile],
+    rails: &Rails,
+    case: &CurveCase,
+    cache: &mut TableCache,
+) -> Result<CellVehicle, EvolutionError> {
+    let base = models.get(case.payload_state).ok_or_else(|| {
+        EvolutionError::Provider(format!("no payload state {}", case.payload_state))
+    })?;
+    let axles = base.wheelsets.len();
+    if wheels.len() != 2 * axles || geometry.len() != wheels.len() {
+        return Err(EvolutionError::Provider(format!(
+            "the vehicle model has {axles} wheelsets but the fleet gives {} wheels",
+            wheels.len()
+        )));
+    }
+    let mut model = base.clone();
+    for (p, ws) in model.wheelsets.iter_mut().enumerate() {
+        for side in Side::BOTH {
+            ws.profiles[side.index()] = geometry[fleet_wheel(axles, p, side, case.leading)].clone();
+        }
+    }
+    let mut settings = DynamicsSettings::new(case.speed_mps, case.friction[0]);
+    settings.friction = case.friction;
+    let contacts = vehicle_contacts(&model, rails, settings.material, cache)
+        .map_err(|e| EvolutionError::Provider(e.to_string()))?;
+    Ok(CellVehicle {
+        model,
+        settings,
+        contacts,
+    })
+}
+
 /// Wear loads of one cell.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CellLoads {
@@ -241,28 +286,13 @@ impl<'a> QuasiStaticCore<'a> {
         allow_settling: bool,
         start: Option<&WarmStart>,
     ) -> Result<CellLoads, EvolutionError> {
-        let base = self.models.get(case.payload_state).ok_or_else(|| {
-            EvolutionError::Provider(format!("no payload state {}", case.payload_state))
-        })?;
-        let axles = base.wheelsets.len();
-        if wheels.len() != 2 * axles || geometry.len() != wheels.len() {
-            return Err(EvolutionError::Provider(format!(
-                "the vehicle model has {axles} wheelsets but the fleet gives {} wheels",
-                wheels.len()
-            )));
-        }
-        let mut model = base.clone();
-        for (p, ws) in model.wheelsets.iter_mut().enumerate() {
-            for side in Side::BOTH {
-                ws.profiles[side.index()] =
-                    geometry[fleet_wheel(axles, p, side, case.leading)].clone();
-            }
-        }
-        let mut settings = DynamicsSettings::new(case.speed_mps, case.friction[0]);
-        settings.friction = case.friction;
+        let CellVehicle {
+            model,
+            settings,
+            contacts,
+        } = cell_vehicle(self.models, wheels, geometry, rails, case, &mut self.cache)?;
+        let axles = model.wheelsets.len();
         let provider_err = |e: &dyn std::fmt::Display| EvolutionError::Provider(e.to_string());
-        let contacts = vehicle_contacts(&model, rails, settings.material, &mut self.cache)
-            .map_err(|e| provider_err(&e))?;
         let curve = CurvingCase {
             radius_m: case.radius_m,
             cant_m: case.cant_m,

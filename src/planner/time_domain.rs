@@ -30,7 +30,7 @@ use std::collections::HashMap;
 
 use crate::contact::Side;
 use crate::network::{IrregularitySource, Network};
-use crate::planner::quasi_static::{fleet_wheel, CellLoads, CurveCase};
+use crate::planner::quasi_static::{cell_vehicle, fleet_wheel, CellLoads, CellVehicle, CurveCase};
 use crate::planner::settings::TimeDomainSettings;
 use crate::profile::Profile;
 use crate::simulate::{wear_fastsim_options, LocalPatchModel, PatchWear};
@@ -39,8 +39,8 @@ use crate::track::{
     Section, SectionSpec,
 };
 use crate::vehicle::record::ContactRecord;
-use crate::vehicle::setup::{vehicle_contacts, Rails, TableCache};
-use crate::vehicle::{run, DynamicsSettings, RunOptions, TrackTable, VehicleModel};
+use crate::vehicle::setup::{Rails, TableCache};
+use crate::vehicle::{run, RunOptions, TrackTable, VehicleModel};
 use crate::wear::accumulate::{PlacedPatch, RunAccumulator};
 use crate::wear::{EvolutionError, WearGrid, WearLaw};
 
@@ -169,28 +169,12 @@ impl<'a> TimeDomainCore<'a> {
         rails: &Rails,
         case: &CurveCase,
     ) -> Result<CellLoads, EvolutionError> {
-        let base = self.models.get(case.payload_state).ok_or_else(|| {
-            EvolutionError::Provider(format!("no payload state {}", case.payload_state))
-        })?;
-        let axles = base.wheelsets.len();
-        if wheels.len() != 2 * axles || geometry.len() != wheels.len() {
-            return Err(EvolutionError::Provider(format!(
-                "the vehicle model has {axles} wheelsets but the fleet gives {} wheels",
-                wheels.len()
-            )));
-        }
-        let mut model = base.clone();
-        for (p, ws) in model.wheelsets.iter_mut().enumerate() {
-            for side in Side::BOTH {
-                ws.profiles[side.index()] =
-                    geometry[fleet_wheel(axles, p, side, case.leading)].clone();
-            }
-        }
-        let mut settings = DynamicsSettings::new(case.speed_mps, case.friction[0]);
-        settings.friction = case.friction;
+        let CellVehicle {
+            model,
+            settings,
+            contacts,
+        } = cell_vehicle(self.models, wheels, geometry, rails, case, &mut self.cache)?;
         let provider_err = |e: &dyn std::fmt::Display| EvolutionError::Provider(e.to_string());
-        let contacts = vehicle_contacts(&model, rails, settings.material, &mut self.cache)
-            .map_err(|e| provider_err(&e))?;
         let layout = CellTrackLayout::new(&self.models[0], &self.settings);
         let options = RunOptions {
             output_step_m: self.settings.sample_step_m,

@@ -191,3 +191,52 @@ pub fn write_scenario(dir: &Path, network: &str, fleet: &str) -> PathBuf {
     .unwrap();
     path
 }
+
+/// A profile file of the repository (`rel` from the repository root) as a profile of `kind`.
+pub fn read_repo_profile(
+    rel: &str,
+    kind: railwear::profile::ProfileKind,
+) -> railwear::profile::Profile {
+    let options = railwear::profile::io::ReadOptions {
+        kind: Some(kind),
+        ..Default::default()
+    };
+    railwear::profile::io::read_profile(&repo().join(rel), options)
+        .unwrap()
+        .profile
+}
+
+/// A copy of the scenario file `rel` (from the repository root) with `edits` (text
+/// replacements) applied, written as `bad.toml` in a fresh folder named after `test`; its
+/// network and fleet paths are made absolute so the copy loads from there. Returns the file
+/// and the error of loading it (the copy must be rejected).
+pub fn rejected_scenario_variant(
+    rel: &str,
+    edits: &[(&str, &str)],
+    test: &str,
+) -> (PathBuf, String) {
+    let source = repo().join(rel);
+    let folder = source.parent().unwrap().to_path_buf();
+    let mut text = std::fs::read_to_string(&source).unwrap();
+    for key in ["network", "fleet"] {
+        let line = text
+            .lines()
+            .find(|l| l.starts_with(&format!("{key} = ")))
+            .unwrap()
+            .to_string();
+        let value = line.split('"').nth(1).unwrap();
+        text = text.replace(&line, &format!("{key} = {:?}", folder.join(value)));
+    }
+    for (from, to) in edits {
+        assert!(text.contains(from), "{rel} has no {from:?}");
+        text = text.replace(from, to);
+    }
+    let dir = temp_dir(test);
+    let file = dir.join("bad.toml");
+    std::fs::write(&file, text).unwrap();
+    let err = match railwear::scenario::Scenario::load(&file) {
+        Ok(_) => panic!("{rel} with {edits:?} was accepted"),
+        Err(e) => e.to_string(),
+    };
+    (file, err)
+}
