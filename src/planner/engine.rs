@@ -46,6 +46,17 @@ use crate::vehicle::setup::Rails;
 use crate::vehicle::VehicleModel;
 use crate::wear::Smoothing;
 
+/// `file: message`, without repeating the file when the message (a loader's error) already
+/// starts with it.
+fn input_text(file: &Path, message: &str) -> String {
+    let name = file.display().to_string();
+    if message.starts_with(&name) {
+        message.to_string()
+    } else {
+        format!("{name}: {message}")
+    }
+}
+
 /// How to run a plan.
 #[derive(Debug, Clone)]
 pub struct PlanOptions {
@@ -61,7 +72,7 @@ pub struct PlanOptions {
 /// A plan that cannot start.
 #[derive(Debug, thiserror::Error)]
 pub enum PlannerError {
-    #[error("{file}: {message}")]
+    #[error("{}", input_text(.file, .message))]
     Input { file: PathBuf, message: String },
     #[error("the scenario has no vehicles simulated wheel by wheel (fleet.vehicle_series): nothing to forecast")]
     NoVehicles,
@@ -1066,6 +1077,19 @@ mod tests {
             .unwrap();
         s.other_traffic_routes.push(route);
         s
+    }
+
+    #[test]
+    fn an_input_error_names_its_file_once() {
+        let file = Path::new("fleets/vehicles/x.toml");
+        assert_eq!(
+            input_text(file, "fleets/vehicles/x.toml: missing field `name`"),
+            "fleets/vehicles/x.toml: missing field `name`"
+        );
+        assert_eq!(
+            input_text(file, "no carbody mass"),
+            "fleets/vehicles/x.toml: no carbody mass"
+        );
     }
 
     #[test]
