@@ -23,6 +23,13 @@ pub const DEFAULT_OUT: &str = "reports/default";
 pub struct RunArgs {
     /// Scenario file (TOML: network, fleet, [run], [planner]); default: the bundled
     /// networks/default_scenario.toml (Florence T1, Sirio fleet) into reports/default.
+    ///
+    /// [planner] chooses what is sampled and how the wear loads are computed, e.g.
+    /// `loads = { model = "time_domain", realisations = 4 }` (time-domain runs per load cell
+    /// with a track-irregularity realisation drawn per sample; ≈ 45× the default
+    /// steady-curving cost), `payload_states = 3` (wear loads over the payload spread),
+    /// `[planner.friction] values, weights, lubricated_values` (one friction state per
+    /// sample, dry and lubricated rails). All keys: README, "Scenario files".
     pub scenario: Option<PathBuf>,
     /// Monte Carlo samples (default: the scenario's run.samples).
     #[arg(long)]
