@@ -100,8 +100,10 @@ const STRAIGHT_BIN: i32 = i32::MAX;
 
 /// Wheel cells of one vehicle type from the reference histories of its vehicles. With
 /// `straight`, the pieces wider than [`STRAIGHT_RADIUS_M`] form one more cell per (rails,
-/// leading end), whose radius is their mean curvature's (infinite for straight track); time-
-/// domain loads wear the wheels there too, steady curving does not.
+/// leading end), whose radius is that of their mean |curvature|, run as a right-hand curve
+/// (infinite for straight track: wide curves of either hand are few and gentle enough that
+/// their hand is not kept); time-domain loads wear the wheels there too, steady curving does
+/// not.
 pub fn wheel_cells(
     network: &Network,
     histories: &[&VehicleHistory],
