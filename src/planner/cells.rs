@@ -21,7 +21,9 @@
 
 use std::collections::BTreeMap;
 
-use crate::network::{Direction, FrictionClass, Network, TrackUse};
+use crate::network::{
+    Direction, FrictionClass, Network, TrackUse, VirtualTrack, VirtualTrackOptions,
+};
 use crate::operation::{curve_class_of, LeadingEnd, VehicleHistory};
 
 // Radius bins are the curve bands of wheel km (`CURVE_BANDS_M`, doubling from 50 m): each
@@ -104,15 +106,28 @@ const STRAIGHT_BIN: i32 = i32::MAX;
 /// (infinite for straight track: wide curves of either hand are few and gentle enough that
 /// their hand is not kept); time-domain loads wear the wheels there too, steady curving does
 /// not.
+///
+/// With `virtual_track` (`[planner] cells = "virtual_track"`, the fast path of seed 002 §6)
+/// the pieces are binned by the classes of the type's statistical virtual track under those
+/// options instead of by curve band, and each cell takes its class's mean radius (with the
+/// cell's hand), cant and speed, so a cell's curve is one row of the virtual track; the
+/// cells still split by hand, rails and leading end. A class that straddles
+/// [`STRAIGHT_RADIUS_M`] keeps its mean radius over all its pieces.
 pub fn wheel_cells(
     network: &Network,
     histories: &[&VehicleHistory],
     straight: bool,
-) -> Vec<WheelCell> {
+    virtual_track: Option<&VirtualTrackOptions>,
+) -> Result<Vec<WheelCell>, String> {
+    let counts = run_counts(histories.iter().copied());
+    let classes = match virtual_track {
+        None => None,
+        Some(options) => Some(type_virtual_track(network, &counts, options)?),
+    };
     let mut sums: BTreeMap<CellKey, CellSum> = BTreeMap::new();
     let mut per_section: BTreeMap<(CellKey, u32), f64> = BTreeMap::new();
     let mut total = 0.0;
-    for (&(index, direction, leading_end), &count) in &run_counts(histories.iter().copied()) {
+    for (&(index, direction, leading_end), &count) in &counts {
         let section = network.section(index as usize);
         let speed = section.speed_mps(direction);
         let rails = travel_rails(section, direction);
@@ -126,14 +141,18 @@ pub fn wheel_cells(
                 continue;
             }
             let k = p.curvature_along(direction);
+            let radius_bin = match (&classes, wide) {
+                (_, true) => STRAIGHT_BIN,
+                (None, false) => curve_class_of(radius) as i32,
+                (Some(vt), false) => match vt.class_of(k, p.cant_outer_m()) {
+                    Some(c) => c as i32,
+                    None => continue,
+                },
+            };
             let key = CellKey {
                 rails: rails.clone(),
                 friction_classes,
-                radius_bin: if wide {
-                    STRAIGHT_BIN
-                } else {
-                    curve_class_of(radius) as i32
-                },
+                radius_bin,
                 left: !wide && k > 0.0,
                 leading_two: leading_end == LeadingEnd::Two,
             };
@@ -151,21 +170,36 @@ pub fn wheel_cells(
         }
     }
     if total <= 0.0 {
-        return Vec::new();
+        return Ok(Vec::new());
     }
-    sums.iter()
+    Ok(sums
+        .iter()
         .map(|(key, s)| {
             let curvature = s.curvature_length / s.length;
             let sign = if key.left { 1.0 } else { -1.0 };
-            WheelCell {
+            // The virtual track's row for a binned curve cell; the cell's own means otherwise.
+            let row = classes
+                .as_ref()
+                .filter(|_| key.radius_bin != STRAIGHT_BIN)
+                .map(|vt| &vt.classes[key.radius_bin as usize]);
+            let (radius_m, cant_m, speed_mps) = match row {
+                Some(c) => (sign * c.mean_radius_m, c.cant_m, c.speed_mps),
                 // The straight cell (any hand): +∞ on straight track.
-                radius_m: if key.radius_bin == STRAIGHT_BIN && curvature == 0.0 {
-                    f64::INFINITY
-                } else {
-                    sign / curvature
-                },
-                cant_m: s.cant_length / s.length,
-                speed_mps: s.speed_length / s.length,
+                None if key.radius_bin == STRAIGHT_BIN && curvature == 0.0 => (
+                    f64::INFINITY,
+                    s.cant_length / s.length,
+                    s.speed_length / s.length,
+                ),
+                None => (
+                    sign / curvature,
+                    s.cant_length / s.length,
+                    s.speed_length / s.length,
+                ),
+            };
+            WheelCell {
+                radius_m,
+                cant_m,
+                speed_mps,
                 leading: if key.leading_two {
                     LeadingEnd::Two
                 } else {
@@ -177,7 +211,22 @@ pub fn wheel_cells(
                 section: s.main_section.1 as usize,
             }
         })
-        .collect()
+        .collect())
+}
+
+/// The statistical virtual track of one vehicle type's runs (passes per section and
+/// direction from the run counts).
+fn type_virtual_track(
+    network: &Network,
+    counts: &BTreeMap<RunKey, f64>,
+    options: &VirtualTrackOptions,
+) -> Result<VirtualTrack, String> {
+    let mut passes = vec![[0.0; 2]; network.sections().len()];
+    for (&(section, direction, _), &count) in counts {
+        passes[section as usize][usize::from(direction == Direction::Reverse)] += count;
+    }
+    crate::network::virtual_track(network, &passes, options)
+        .map_err(|e| format!("virtual track: {e}"))
 }
 
 /// Rail profile files left and right of the direction of travel.

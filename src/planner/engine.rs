@@ -33,7 +33,7 @@ use crate::planner::record::{
     WheelClassInfo,
 };
 use crate::planner::sample::{draw_load_state, run_sample, SampleContext, Trajectories};
-use crate::planner::settings::{LoadModel, LoadState, StepDepth, WheelPositions};
+use crate::planner::settings::{CellSource, LoadModel, LoadState, StepDepth, WheelPositions};
 use crate::planner::shard::Shard;
 use crate::planner::time_domain::TimeDomainCore;
 use crate::planner::trajectory::{
@@ -344,7 +344,14 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
             .collect();
         let mut specs = Vec::new();
         let time_domain = matches!(scenario.planner.loads, LoadModel::TimeDomain(_));
-        for c in wheel_cells(&scenario.network, &hs, time_domain) {
+        let bins = match scenario.planner.cells {
+            CellSource::Network => None,
+            CellSource::VirtualTrack => Some(&scenario.virtual_track),
+        };
+        let cells = wheel_cells(&scenario.network, &hs, time_domain, bins).map_err(|e| {
+            PlannerError::Setup(format!("wheel cells of {}: {e}", fleet.vehicle_types[t].id))
+        })?;
+        for c in cells {
             specs.push(WeightedCellSpec {
                 radius_m: c.radius_m,
                 cant_m: c.cant_m,
@@ -518,8 +525,12 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
             (
                 "load cells".into(),
                 format!(
-                    "{} wheel cells ({}), {} distinct rail curves",
+                    "{} wheel cells binned {} ({}), {} distinct rail curves",
                     wheel_cells_by_type.iter().map(Vec::len).sum::<usize>(),
+                    match scenario.planner.cells {
+                        CellSource::Network => "by curve band",
+                        CellSource::VirtualTrack => "by the virtual track's classes",
+                    },
                     wheel_cells_by_type
                         .iter()
                         .zip(&fleet.vehicle_types)

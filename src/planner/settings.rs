@@ -15,6 +15,7 @@
 //! step_depth = "raw"                       # or "smoothed": what the depth limit bounds
 //! loads = { model = "quasi_static" }       # or { model = "time_domain", realisations = 4 }
 //! payload_states = 1                       # load-factor states per cell (1: the mean)
+//! cells = "network"                        # or "virtual_track": how wheel cells are binned
 //!
 //! [planner.friction]                       # friction collective, one state per sample
 //! values = [0.25, 0.30, 0.40]              # on rails of friction class "dry"
@@ -55,6 +56,12 @@
 //!   conditional mean ([`crate::planner::quasi_static::payload_states`]): the expected wear
 //!   over the payload spread, at `payload_states` times the cost. The operation's own payload
 //!   draws (per run) still carry the rails' tonnage.
+//! * **Cells**: the wheels' load cells bin the network's curve pieces by curve band
+//!   (`network`, default) or by the classes of the statistical virtual track of seed 002 §6
+//!   under the scenario's `[virtual_track]` bins (`virtual_track`: each cell on its class's
+//!   mean curve, cant and speed — the virtual track as the planner's fast path, with as few
+//!   cells as its bins make; [`crate::planner::cells::wheel_cells`]). Rails keep their own
+//!   section's curve either way.
 //! * **Loads**: `quasi_static` (default) solves the steady curving of each load cell on
 //!   ideal track ([`crate::planner::quasi_static`]); `time_domain` runs the vehicle through
 //!   each cell's curve with the track irregularities of a realisation drawn per sample
@@ -103,6 +110,20 @@ pub struct PlannerSpec {
     pub loads: LoadModel,
     #[serde(default)]
     pub payload_states: Option<usize>,
+    #[serde(default)]
+    pub cells: CellSource,
+}
+
+/// How the wheels' load cells bin the network's curves (`[planner] cells`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum CellSource {
+    /// By curve band (the operation's radius bands, doubling from 50 m).
+    #[default]
+    Network,
+    /// By the classes of the type's statistical virtual track (the scenario's
+    /// `[virtual_track]` bins), each cell on its class's mean curve.
+    VirtualTrack,
 }
 
 /// Where a load cell's wear loads come from (`[planner] loads`).
@@ -297,6 +318,7 @@ pub struct PlannerSettings {
     pub loads: LoadModel,
     /// Payload states per load cell (1: the mean payload).
     pub payload_states: usize,
+    pub cells: CellSource,
 }
 
 /// Dry wheel–rail friction of seed 001 (μ 0.3 on dry rail in its GENSYS runs) with a
@@ -426,6 +448,7 @@ impl PlannerSettings {
             step_depth: spec.step_depth,
             loads: spec.loads,
             payload_states,
+            cells: spec.cells,
         })
     }
 }
