@@ -29,7 +29,8 @@ pub struct RunArgs {
     /// with a track-irregularity realisation drawn per sample; ≈ 45× the default
     /// steady-curving cost), `payload_states = 3` (wear loads over the payload spread),
     /// `[planner.friction] values, weights, lubricated_values` (one friction state per
-    /// sample, dry and lubricated rails). All keys: README, "Scenario files".
+    /// sample, dry and lubricated rails), `cells = "virtual_track"` (wheel cells on the
+    /// statistical virtual track's classes). All keys: README, "Scenario files".
     pub scenario: Option<PathBuf>,
     /// Monte Carlo samples (default: the scenario's run.samples).
     #[arg(long)]
