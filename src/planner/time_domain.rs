@@ -56,6 +56,9 @@ pub struct TimeDomainCore<'a> {
     pub models: &'a [VehicleModel],
     pub law: WearLaw,
     pub settings: TimeDomainSettings,
+    /// The wear window and arc length of every cell track (the vehicle's extent and the
+    /// settings fix them).
+    layout: CellTrackLayout,
     network: &'a Network,
     seed: u64,
     realisation: u32,
@@ -94,6 +97,7 @@ impl<'a> TimeDomainCore<'a> {
         realisation: u32,
     ) -> Self {
         Self {
+            layout: CellTrackLayout::new(&models[0], &settings),
             models,
             law,
             settings,
@@ -129,8 +133,7 @@ impl<'a> TimeDomainCore<'a> {
 
     fn build_track(&self, case: &CurveCase, gauge_m: f64) -> Result<TrackTable, EvolutionError> {
         let provider = |e: String| EvolutionError::Provider(format!("cell track: {e}"));
-        let layout = CellTrackLayout::new(&self.models[0], &self.settings);
-        let spec = cell_section(case, gauge_m, &self.settings, layout.arc_m);
+        let spec = cell_section(case, gauge_m, &self.settings, self.layout.arc_m);
         let section = Section::new(&spec).map_err(|e| provider(e.to_string()))?;
         let irregularities = match case.track_section {
             None => None,
@@ -175,10 +178,9 @@ impl<'a> TimeDomainCore<'a> {
             contacts,
         } = cell_vehicle(self.models, wheels, geometry, rails, case, &mut self.cache)?;
         let provider_err = |e: &dyn std::fmt::Display| EvolutionError::Provider(e.to_string());
-        let layout = CellTrackLayout::new(&self.models[0], &self.settings);
         let options = RunOptions {
             output_step_m: self.settings.sample_step_m,
-            record_window_m: Some(layout.window_m),
+            record_window_m: Some(self.layout.window_m),
             ..Default::default()
         };
         let track = self.track(case, rails.gauge_m)?;
@@ -202,12 +204,18 @@ impl<'a> TimeDomainCore<'a> {
             WearGrid::new(&rails.profiles[0]),
             WearGrid::new(&rails.profiles[1]),
         ];
-        // Accumulator of fleet wheel w: its wheel grid and the rail it runs on.
-        let mut acc: Vec<RunAccumulator> = (0..2 * axles)
-            .map(|w| {
-                let side = side_of_fleet_wheel(axles, w, case);
-                RunAccumulator::new(&wheel_grids[w], &rail_grids[side.index()])
-            })
+        // The side of travel each fleet wheel runs on, and its accumulator: its wheel grid and
+        // that side's rail.
+        let mut sides = vec![Side::Left; 2 * axles];
+        for p in 0..axles {
+            for side in Side::BOTH {
+                sides[fleet_wheel(axles, p, side, case.leading)] = side;
+            }
+        }
+        let mut acc: Vec<RunAccumulator> = sides
+            .iter()
+            .zip(&wheel_grids)
+            .map(|(side, grid)| RunAccumulator::new(grid, &rail_grids[side.index()]))
             .collect();
         let local = LocalPatchModel::Fastsim(wear_fastsim_options());
         let step = self.settings.sample_step_m;
@@ -230,8 +238,7 @@ impl<'a> TimeDomainCore<'a> {
             });
         }
         let mut out = CellLoads::zero(wheels, rails);
-        for (w, a) in acc.into_iter().enumerate() {
-            let side = side_of_fleet_wheel(axles, w, case);
+        for (w, (a, side)) in acc.into_iter().zip(sides).enumerate() {
             let (wheel, rail) = a.finish().ok_or(EvolutionError::NoWear)?;
             out.wheels[w] = wheel;
             out.rails[side.index()].add_scaled(&rail, 1.0 / axles as f64);
@@ -266,20 +273,6 @@ impl CellTrackLayout {
             window_m: (from, to),
             arc_m: end - arc_start,
         }
-    }
-}
-
-/// The side of travel fleet wheel `w` runs on (inverse of [`fleet_wheel`]).
-fn side_of_fleet_wheel(axles: usize, w: usize, case: &CurveCase) -> Side {
-    let axle = w / 2;
-    let p = match case.leading {
-        crate::operation::LeadingEnd::One => axle,
-        crate::operation::LeadingEnd::Two => axles - 1 - axle,
-    };
-    if fleet_wheel(axles, p, Side::Left, case.leading) == w {
-        Side::Left
-    } else {
-        Side::Right
     }
 }
 

@@ -234,7 +234,7 @@ fn initial_state(
         let station = system.start_station + system.model.bodies[w.body].x_m;
         let rails = system
             .track
-            .at_wheelset_ramped(station, IrregularityRamp::after(0.0))
+            .at_wheelset(station, IrregularityRamp::after(0.0))
             .rail_offset;
         state[system.layout.body_start[w.body]] =
             0.5 * (rails[0] + rails[1]) + options.initial_wheelset_shift_m;

@@ -339,7 +339,7 @@ impl<'a> VehicleSystem<'a> {
             match self.body_wheelset[b] {
                 Some(w) => {
                     let ramp = IrregularityRamp::after(s_ref - self.start_station);
-                    frame.track = self.track.at_wheelset_ramped(station, ramp);
+                    frame.track = self.track.at_wheelset(station, ramp);
                     self.wheelset_kinematics(s_ref, w, &mut frame, state)?;
                 }
                 None => {

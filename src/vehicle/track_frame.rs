@@ -197,15 +197,9 @@ impl TrackTable {
     }
 
     /// The track under a wheelset: [`Self::at`] plus the irregularities (rail offsets and
-    /// cross-level as extra bank).
-    pub fn at_wheelset(&self, s: f64) -> TrackState {
-        self.at_wheelset_ramped(s, IrregularityRamp::FULL)
-    }
-
-    /// [`Self::at_wheelset`] with the irregularities scaled by `ramp` (the run-in fade; the
-    /// slopes carry the ramp's rate, since the vehicle's stations all advance with the
-    /// distance run).
-    pub fn at_wheelset_ramped(&self, s: f64, ramp: IrregularityRamp) -> TrackState {
+    /// cross-level as extra bank), scaled by `ramp` (the run-in fade; the slopes carry the
+    /// ramp's rate, since the vehicle's stations all advance with the distance run).
+    pub fn at_wheelset(&self, s: f64, ramp: IrregularityRamp) -> TrackState {
         let mut state = self.at(s);
         if let Some(irr) = &self.irregularities {
             let [lat, gauge, cross] = [&irr.lateral_m, &irr.gauge_m, &irr.crosslevel_m].map(|c| {
