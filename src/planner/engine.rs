@@ -32,7 +32,9 @@ use crate::planner::record::{
     CacheStats, PlanLayout, PlanResult, ProfileGrid, RailInfo, SampleRecord, VehicleInfo,
     WheelClassInfo,
 };
-use crate::planner::sample::{draw_load_state, run_sample, SampleContext, Trajectories};
+use crate::planner::sample::{
+    draw_load_state, other_traffic_tracks, run_sample, SampleContext, Trajectories,
+};
 use crate::planner::settings::{CellSource, LoadModel, LoadState, StepDepth, WheelPositions};
 use crate::planner::shard::Shard;
 use crate::planner::time_domain::TimeDomainCore;
@@ -614,14 +616,9 @@ fn traffic_mix(
         let uses = route
             .iter()
             .filter(|t| t.section == cell.section)
-            .map(|t| {
-                usize::from(section.track_use(t.direction) == cell.track)
-                    + usize::from(
-                        o.both_directions
-                            && section.track_use(t.direction.opposite()) == cell.track,
-                    )
-            })
-            .sum::<usize>();
+            .flat_map(|t| other_traffic_tracks(section, t, o.both_directions))
+            .filter(|&u| u == cell.track)
+            .count();
         if uses == 0 {
             continue;
         }
@@ -716,20 +713,21 @@ fn build_trajectories<'a>(
                     let cells = p.wheel_cells[*t]
                         .iter()
                         .flat_map(|c| {
-                            payload.iter().enumerate().map(move |(k, w)| WeightedCell {
-                                case: CurveCase {
-                                    radius_m: c.radius_m,
-                                    cant_m: c.cant_m,
-                                    speed_mps: c.speed_mps,
-                                    leading: c.leading,
-                                    friction: scenario
-                                        .planner
-                                        .friction_on(c.friction_classes, state),
-                                    track_section: Some(c.section),
-                                    payload_state: k,
-                                },
-                                rails: c.rails.clone(),
-                                share: c.share * w,
+                            let case = CurveCase {
+                                radius_m: c.radius_m,
+                                cant_m: c.cant_m,
+                                speed_mps: c.speed_mps,
+                                leading: c.leading,
+                                friction: scenario.planner.friction_on(c.friction_classes, state),
+                                track_section: Some(c.section),
+                                payload_state: 0,
+                            };
+                            at_payload_states(case, c.share, payload).map(|(case, share)| {
+                                WeightedCell {
+                                    case,
+                                    rails: c.rails.clone(),
+                                    share,
+                                }
                             })
                         })
                         .collect();
@@ -795,20 +793,16 @@ fn rail_trajectory<'a>(
                     .into_iter()
                     .filter(|(_, s)| *s > 0.0)
                     .flat_map(|(leading, s)| {
-                        payload.iter().enumerate().map(move |(k, w)| {
-                            (
-                                CurveCase {
-                                    radius_m,
-                                    cant_m: spec.cell.cant_m,
-                                    speed_mps: spec.cell.speed_mps,
-                                    leading,
-                                    friction,
-                                    track_section: Some(spec.cell.section),
-                                    payload_state: k,
-                                },
-                                s * w,
-                            )
-                        })
+                        let case = CurveCase {
+                            radius_m,
+                            cant_m: spec.cell.cant_m,
+                            speed_mps: spec.cell.speed_mps,
+                            leading,
+                            friction,
+                            track_section: Some(spec.cell.section),
+                            payload_state: 0,
+                        };
+                        at_payload_states(case, s, payload)
                     })
                     .collect();
                 RailTraffic {
@@ -828,6 +822,23 @@ fn rail_trajectory<'a>(
         steps,
     )
     .map_err(|message| PlannerError::Setup(format!("rail trajectory: {message}")))
+}
+
+/// `case` once per payload state, each with `share` times the state's probability.
+fn at_payload_states(
+    case: CurveCase,
+    share: f64,
+    weights: &[f64],
+) -> impl Iterator<Item = (CurveCase, f64)> + '_ {
+    weights.iter().enumerate().map(move |(k, w)| {
+        (
+            CurveCase {
+                payload_state: k,
+                ..case
+            },
+            share * w,
+        )
+    })
 }
 
 /// The summary's line on the loads.

@@ -137,6 +137,18 @@ pub fn run_sample(ctx: &SampleContext, sample: u32) -> SampleRecord {
     }
 }
 
+/// The tracks of `section` an other traffic's run over traversal `t` uses each day: the
+/// traversal's own, and the opposite direction's too when it runs both ways (shared by the
+/// passage accounting and the rails' traffic mix).
+pub(crate) fn other_traffic_tracks(
+    section: &crate::network::TrackSection,
+    t: &crate::network::Traversal,
+    both_directions: bool,
+) -> impl Iterator<Item = crate::network::TrackUse> {
+    let back = both_directions.then(|| section.track_use(t.direction.opposite()));
+    std::iter::once(section.track_use(t.direction)).chain(back)
+}
+
 /// Daily distance of every vehicle, and daily axle passages and tonnes per track.
 pub(crate) struct DailyTraffic {
     pub vehicle_m: Vec<Vec<f64>>,
@@ -169,12 +181,7 @@ pub(crate) fn daily_traffic(
     for (o, route) in fleet.other_traffic.iter().zip(&s.other_traffic_routes) {
         let vt = &fleet.vehicle_types[o.vehicle_type];
         for t in route {
-            let section = &sections[t.section];
-            let mut uses = vec![section.track_use(t.direction)];
-            if o.both_directions {
-                uses.push(section.track_use(t.direction.opposite()));
-            }
-            for u in uses {
+            for u in other_traffic_tracks(&sections[t.section], t, o.both_directions) {
                 for cell in &mut track[t.section * 3 + u.index()] {
                     cell.0 += o.runs_per_day * f64::from(vt.axles);
                     cell.1 += o.runs_per_day * vt.mean_mass_kg() / 1000.0;
