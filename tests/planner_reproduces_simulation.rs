@@ -185,6 +185,52 @@ fn done(record: &SampleRecord) -> &SampleOutput {
     }
 }
 
+/// The ring's vehicle and profiles as the planner starts from them: the coach at its type's
+/// mean payload (the planner's load state), the bundled rail on both sides at the ring's
+/// gauge, and the new wheel resampled to the update's node count.
+struct Ring {
+    model: VehicleModel,
+    rail: Profile,
+    wheel: Profile,
+    rails: Rails,
+}
+
+impl Ring {
+    fn of(scenario: &Scenario) -> Self {
+        let empty = VehicleModel::load(&root("fleets/vehicles/manchester.toml")).unwrap();
+        let model = model_at_mean_payload(&empty, &scenario.fleet.vehicle_types[0]).unwrap();
+        let rail = read("networks/rails/uic60_1in40.csv", ProfileKind::Rail);
+        let wheel = read("fleets/wheels/s1002.csv", ProfileKind::Wheel)
+            .resampled(scenario.planner.wheel_nodes)
+            .unwrap();
+        let rails = Rails {
+            profiles: [rail.clone(), rail.clone()],
+            gauge_m: scenario.network.section(0).geometry.nominal_gauge_m(),
+            inclination: Rails::standard().inclination,
+        };
+        Ring {
+            model,
+            rail,
+            wheel,
+            rails,
+        }
+    }
+}
+
+/// The ring's curve with end 1 leading and μ 0.35 (`track_section`: whose irregularities a
+/// time-domain run sees).
+fn ring_case(track_section: Option<usize>) -> CurveCase {
+    CurveCase {
+        radius_m: 300.0,
+        cant_m: 0.060,
+        speed_mps: 60.0 / 3.6,
+        leading: LeadingEnd::One,
+        friction: [0.35; 2],
+        track_section,
+        payload_state: 0,
+    }
+}
+
 fn lerp(a: f64, b: f64, f: f64) -> f64 {
     a + (b - a) * f
 }
@@ -198,31 +244,16 @@ fn the_planner_reproduces_the_single_section_simulation_with_inputs_fixed() {
     let out = done(record);
 
     // The deterministic simulation of the ring's curve.
-    let settings = &scenario.planner;
-    // The coach at its type's mean payload, the planner's load state.
-    let empty = VehicleModel::load(&root("fleets/vehicles/manchester.toml")).unwrap();
-    let model = model_at_mean_payload(&empty, &scenario.fleet.vehicle_types[0]).unwrap();
-    let rail = read("networks/rails/uic60_1in40.csv", ProfileKind::Rail);
-    let wheel = read("fleets/wheels/s1002.csv", ProfileKind::Wheel)
-        .resampled(settings.wheel_nodes)
-        .unwrap();
-    let rails = Rails {
-        profiles: [rail.clone(), rail.clone()],
-        gauge_m: scenario.network.section(0).geometry.nominal_gauge_m(),
-        inclination: Rails::standard().inclination,
-    };
-    let mut provider = SteadyCurve {
-        core: QuasiStaticCore::new(&model, settings.wear_law),
+    let Ring {
+        model,
+        rail,
+        wheel,
         rails,
-        case: CurveCase {
-            radius_m: 300.0,
-            cant_m: 0.060,
-            speed_mps: 60.0 / 3.6,
-            leading: LeadingEnd::One,
-            friction: [0.35; 2],
-            track_section: None,
-            payload_state: 0,
-        },
+    } = Ring::of(&scenario);
+    let mut provider = SteadyCurve {
+        core: QuasiStaticCore::new(&model, scenario.planner.wear_law),
+        rails,
+        case: ring_case(None),
         axles: model.wheelsets.len(),
         last: None,
     };
@@ -307,27 +338,14 @@ fn with_time_domain_loads_the_planner_reproduces_railwear_simulate() {
     let LoadModel::TimeDomain(td) = settings.loads else {
         panic!("the scenario has time-domain loads")
     };
-    let empty = VehicleModel::load(&root("fleets/vehicles/manchester.toml")).unwrap();
-    let model = model_at_mean_payload(&empty, &scenario.fleet.vehicle_types[0]).unwrap();
-    let rail = read("networks/rails/uic60_1in40.csv", ProfileKind::Rail);
-    let wheel = read("fleets/wheels/s1002.csv", ProfileKind::Wheel)
-        .resampled(settings.wheel_nodes)
-        .unwrap();
-    let gauge_m = scenario.network.section(0).geometry.nominal_gauge_m();
-    let rails = Rails {
-        profiles: [rail.clone(), rail.clone()],
-        gauge_m,
-        inclination: Rails::standard().inclination,
-    };
-    let case = CurveCase {
-        radius_m: 300.0,
-        cant_m: 0.060,
-        speed_mps: 60.0 / 3.6,
-        leading: LeadingEnd::One,
-        friction: [0.35; 2],
-        track_section: Some(0),
-        payload_state: 0,
-    };
+    let Ring {
+        model,
+        rail,
+        wheel,
+        rails,
+    } = Ring::of(&scenario);
+    let gauge_m = rails.gauge_m;
+    let case = ring_case(Some(0));
     let core = || {
         TimeDomainCore::new(
             &model,
