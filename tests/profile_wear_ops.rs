@@ -3,7 +3,10 @@
 use nalgebra::Vector2;
 use railwear::profile::measures::wheel_measures;
 use railwear::profile::standard::{s1002, DEFAULT_SPACING_M};
-use railwear::profile::wear_ops::{depth_area, remove_along_normals, smooth_depth, worn_area};
+use railwear::profile::wear_ops::{
+    depth_area, remove_along_normals, smooth_depth, smooth_depth_gaussian, trapezoid_weights,
+    worn_area,
+};
 use railwear::profile::{GeometryError, Profile, ProfileKind, MM};
 
 fn flat_tread(width_mm: f64, n: usize) -> Profile {
@@ -54,6 +57,58 @@ fn smoothing_conserves_the_worn_area() {
     // Smoothing must actually smooth: the peak drops.
     let peak = |v: &[f64]| v.iter().cloned().fold(0.0, f64::max);
     assert!(peak(&smoothed) < 0.9 * peak(&depth));
+}
+
+#[test]
+fn gaussian_smoothing_of_a_spike_is_the_normal_density_and_keeps_the_area() {
+    // Closed form: a spike of area m at s0 on a uniform grid (spacing h = 0.02 mm ≪ σ = 1 mm,
+    // far from the ends) becomes m·φ(s − s0; σ) sampled at the nodes. The discrete kernel's
+    // normalisation Σ_k g(s_k − s0)·h equals σ√(2π) to far below 1e-9 for h/σ = 0.02 (the
+    // trapezoid rule on a Gaussian is spectrally accurate), and the 4σ truncation removes
+    // 6.3e-5 of the weight, which the renormalisation puts back: so the peak is
+    // m/(σ√(2π)·(1 − 6.3e-5)). The nodes at exactly ±4σ may or may not be counted (rounding
+    // of u = 4) and carry a full node weight where a trapezoid would carry half: ≤ h·e⁻⁸/
+    // (σ√(2π)) = 2.7e-6 relative; 1e-5 covers it.
+    let h = 0.02 * MM;
+    let s: Vec<f64> = (0..2001).map(|i| i as f64 * h).collect();
+    let mut depth = vec![0.0; s.len()];
+    depth[1000] = 0.1 * MM;
+    let mut out = Vec::new();
+    let sigma = 1.0 * MM;
+    smooth_depth_gaussian(&s, &depth, sigma, &mut out).unwrap();
+    let area = 0.1 * MM * h;
+    let kept = 1.0 - 6.334e-5; // P(|Z| ≤ 4)
+    let expected_peak = area / (sigma * (2.0 * std::f64::consts::PI).sqrt() * kept);
+    assert!(
+        ((out[1000] - expected_peak) / expected_peak).abs() < 1e-5,
+        "{} vs {expected_peak}",
+        out[1000]
+    );
+    // One σ away the density has fallen by e^{−1/2}.
+    assert!((out[1050] / out[1000] - (-0.5f64).exp()).abs() < 1e-9);
+    let mut w = Vec::new();
+    trapezoid_weights(&s, &mut w);
+    let after: f64 = out.iter().zip(&w).map(|(d, w)| d * w).sum();
+    assert!(((after - area) / area).abs() < 1e-12);
+    assert!(out.iter().all(|&d| d >= 0.0));
+}
+
+#[test]
+fn gaussian_smoothing_conserves_the_area_at_the_profile_ends() {
+    // A spike on the first node of a non-uniform S1002 grid: the kernel is cut by the end
+    // and renormalised, so no area leaves the profile (exact up to rounding).
+    let wheel = s1002(DEFAULT_SPACING_M).unwrap();
+    let mut depth = vec![0.0; wheel.len()];
+    depth[0] = 0.2 * MM;
+    depth[wheel.len() - 2] = 0.1 * MM;
+    let mut out = Vec::new();
+    smooth_depth_gaussian(wheel.arc_length(), &depth, 1.5 * MM, &mut out).unwrap();
+    let (before, after) = (depth_area(&wheel, &depth), depth_area(&wheel, &out));
+    assert!(
+        ((after - before) / before).abs() < 1e-12,
+        "{before} → {after}"
+    );
+    assert!(smooth_depth_gaussian(wheel.arc_length(), &depth, -1.0, &mut out).is_err());
 }
 
 #[test]

@@ -124,9 +124,10 @@ pub struct ReplayArgs {
     /// FASTSIM/FaStrip grid, NXxNY.
     #[arg(long, default_value = "20x20")]
     pub grid: String,
-    /// Moving-average smoothing window of the wear depth, mm (0: none).
-    #[arg(long, default_value_t = 2.0)]
-    pub smoothing_mm: f64,
+    /// Standard deviation of the area-conserving Gaussian smoothing of the wear depth, mm
+    /// (0: none).
+    #[arg(long, default_value_t = 1.0)]
+    pub smoothing_sigma_mm: f64,
     /// Maximum wear depth per step, mm (adaptive steps; seed 002 uses 0.1 for wheels, KTH 0.05
     /// for rails).
     #[arg(long)]
@@ -328,9 +329,9 @@ fn replay(a: &ReplayArgs) -> Result<(), CliError> {
         SideArg::Right => Some(Side::Right),
         SideArg::Both => None,
     };
-    let smoothing = if a.smoothing_mm > 0.0 {
-        Smoothing::MovingAverage {
-            window_mm: a.smoothing_mm,
+    let smoothing = if a.smoothing_sigma_mm > 0.0 {
+        Smoothing::Gaussian {
+            sigma_mm: a.smoothing_sigma_mm,
         }
     } else {
         Smoothing::None

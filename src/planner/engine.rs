@@ -46,7 +46,6 @@ use crate::profile::{Profile, ProfileKind};
 use crate::scenario::Scenario;
 use crate::vehicle::setup::Rails;
 use crate::vehicle::VehicleModel;
-use crate::wear::Smoothing;
 
 /// `file: message`, without repeating the file when the message (a loader's error) already
 /// starts with it.
@@ -463,36 +462,37 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
         }
     }
     let p = &scenario.planner;
-    let layout = PlanLayout {
-        scenario: scenario.name.clone(),
-        scenario_file: scenario.source.display().to_string(),
-        seed: options.seed,
-        samples: options.samples,
-        horizon_days: scenario.run.horizon_days as f64,
-        snapshot_days: p.snapshot_days.clone(),
-        wheel_classes,
-        rails: rails_info,
-        vehicles,
-        sampled_inputs: vec![
-            "operation history per sample (semi-Markov routing, sojourns, payloads)".into(),
-            format!(
-                "friction state per sample from the collective {}{}",
-                p.friction
-                    .iter()
-                    .map(|(m, w)| format!("μ {m:.2} (p {w:.2})"))
-                    .collect::<Vec<_>>()
-                    .join(", "),
-                lubricated_text(scenario)
-            ),
-            format!(
-                "wear-coefficient factor per sample, log-normal, median 1, log-sd {}",
-                p.wear_log_sd
-            ),
-        ]
-        .into_iter()
-        .chain(realisation_text(&p.loads))
-        .collect(),
-        settings: vec![
+    let layout =
+        PlanLayout {
+            scenario: scenario.name.clone(),
+            scenario_file: scenario.source.display().to_string(),
+            seed: options.seed,
+            samples: options.samples,
+            horizon_days: scenario.run.horizon_days as f64,
+            snapshot_days: p.snapshot_days.clone(),
+            wheel_classes,
+            rails: rails_info,
+            vehicles,
+            sampled_inputs: vec![
+                "operation history per sample (semi-Markov routing, sojourns, payloads)".into(),
+                format!(
+                    "friction state per sample from the collective {}{}",
+                    p.friction
+                        .iter()
+                        .map(|(m, w)| format!("μ {m:.2} (p {w:.2})"))
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                    lubricated_text(scenario)
+                ),
+                format!(
+                    "wear-coefficient factor per sample, log-normal, median 1, log-sd {}",
+                    p.wear_log_sd
+                ),
+            ]
+            .into_iter()
+            .chain(realisation_text(&p.loads))
+            .collect(),
+            settings: vec![
             ("wear law".into(), format!("{:?}", p.wear_law)),
             ("step".into(), format!("{:?}", p.step)),
             (
@@ -502,6 +502,7 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
                     StepDepth::Smoothed => "the largest depth removed after smoothing".into(),
                 },
             ),
+            ("smoothing of each step's depth".into(), format!("{:?}", p.smoothing)),
             (
                 "profile nodes (wheel, rail)".into(),
                 format!("{}, {}", p.wheel_nodes, p.rail_nodes),
@@ -555,7 +556,7 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
                     .into(),
             ),
         ],
-    };
+        };
     Ok(Prepared {
         layout,
         models,
@@ -663,7 +664,7 @@ fn mean_class_probabilities(o: &crate::fleet::OtherTraffic, days: f64) -> Vec<f6
 fn step_settings(scenario: &Scenario) -> StepSettings {
     StepSettings {
         step: scenario.planner.step,
-        smoothing: Smoothing::default(),
+        smoothing: scenario.planner.smoothing,
         wheel_nodes: scenario.planner.wheel_nodes,
         rail_nodes: scenario.planner.rail_nodes,
         wheel_positions: scenario.planner.wheel_positions,

@@ -16,6 +16,8 @@
 //! loads = { model = "quasi_static" }       # or { model = "time_domain", realisations = 4 }
 //! payload_states = 1                       # load-factor states per cell (1: the mean)
 //! cells = "network"                        # or "virtual_track": how wheel cells are binned
+//! smoothing = { method = "gaussian", sigma_mm = 1.0 }  # of each step's depth (or
+//!                                          # moving_average / window_mm, none)
 //!
 //! [planner.friction]                       # friction collective, one state per sample
 //! values = [0.25, 0.30, 0.40]              # on rails of friction class "dry"
@@ -80,7 +82,7 @@ use std::path::Path;
 use serde::Deserialize;
 
 use crate::network::FrictionClass;
-use crate::wear::{StepStrategy, WearLaw};
+use crate::wear::{Smoothing, StepStrategy, WearLaw};
 
 /// `[planner]` as written.
 #[derive(Debug, Clone, Deserialize, Default)]
@@ -112,6 +114,8 @@ pub struct PlannerSpec {
     pub payload_states: Option<usize>,
     #[serde(default)]
     pub cells: CellSource,
+    #[serde(default)]
+    pub smoothing: Option<Smoothing>,
 }
 
 /// How the wheels' load cells bin the network's curves (`[planner] cells`).
@@ -319,6 +323,8 @@ pub struct PlannerSettings {
     /// Payload states per load cell (1: the mean payload).
     pub payload_states: usize,
     pub cells: CellSource,
+    /// Smoothing of each step's depth before its removal ([`Smoothing`]).
+    pub smoothing: Smoothing,
 }
 
 /// Dry wheel–rail friction of seed 001 (μ 0.3 on dry rail in its GENSYS runs) with a
@@ -434,6 +440,14 @@ impl PlannerSettings {
                 &format!("must be between 1 and {MAX_PAYLOAD_STATES}"),
             ));
         }
+        let smoothing = spec.smoothing.unwrap_or_default();
+        check_smoothing(&smoothing).map_err(|(key, value)| {
+            err(
+                key,
+                value.to_string(),
+                "must be finite, positive and at most 50 (mm)",
+            )
+        })?;
         Ok(Self {
             snapshot_days,
             grid_points,
@@ -449,7 +463,26 @@ impl PlannerSettings {
             loads: spec.loads,
             payload_states,
             cells: spec.cells,
+            smoothing,
         })
+    }
+}
+
+/// A smoothing's width, if it is not finite and positive: (key, value in mm).
+fn check_smoothing(smoothing: &Smoothing) -> Result<(), (&'static str, f64)> {
+    let (key, value) = match *smoothing {
+        Smoothing::None => return Ok(()),
+        Smoothing::Gaussian { sigma_mm } => ("smoothing.sigma_mm", sigma_mm),
+        Smoothing::MovingAverage { window_mm } => ("smoothing.window_mm", window_mm),
+        Smoothing::ParabolicSpline { knot_spacing_mm } => {
+            ("smoothing.knot_spacing_mm", knot_spacing_mm)
+        }
+    };
+    // 50 mm: wider than any wear band, beyond it the smoothing is no longer local.
+    if value.is_finite() && value > 0.0 && value <= 50.0 {
+        Ok(())
+    } else {
+        Err((key, value))
     }
 }
 

@@ -37,7 +37,7 @@ use crate::planner::quasi_static::{CellLoads, CurveCase};
 use crate::planner::record::ProfileGrid;
 use crate::planner::settings::{StepDepth, WheelPositions};
 use crate::profile::measures::{radius_loss, rail_wear, wheel_measures};
-use crate::profile::Profile;
+use crate::profile::{GeometryError, Profile};
 use crate::vehicle::setup::Rails;
 use crate::wear::update::{update_profile, Smoothing, UpdateScratch};
 use crate::wear::{StepStrategy, WearLoad};
@@ -405,28 +405,28 @@ impl<'a> WheelTrajectory<'a> {
             return Ok(());
         };
         let last = self.steps.last().expect("never empty");
+        let (step_m, profiles) = update_halving_on_folds(
+            &last.profiles,
+            &loads,
+            step_m,
+            &self.settings.smoothing,
+            self.settings.wheel_nodes,
+            &mut self.scratch,
+        )
+        .map_err(|(w, e)| {
+            format!(
+                "wheel {} update at {:.0} km: {e}",
+                w + 1,
+                last.distance_m / 1e3
+            )
+        })?;
         let mut next = WheelStep {
             distance_m: last.distance_m + step_m,
             profiles: Vec::with_capacity(loads.len()),
             depths: Vec::with_capacity(loads.len()),
             measures: Vec::with_capacity(loads.len()),
         };
-        for (w, load) in loads.iter().enumerate() {
-            let depth = load.scaled_depth(step_m);
-            let profile = update_profile(
-                &last.profiles[w],
-                &depth,
-                &self.settings.smoothing,
-                self.settings.wheel_nodes,
-                &mut self.scratch,
-            )
-            .map_err(|e| {
-                format!(
-                    "wheel {} update at {:.0} km: {e}",
-                    w + 1,
-                    last.distance_m / 1e3
-                )
-            })?;
+        for (w, profile) in profiles.into_iter().enumerate() {
             next.depths.push(self.grids[w].depths_of(&profile));
             next.measures.push(wheel_state(&profile, &self.initial[w])?);
             next.profiles.push(profile);
@@ -585,6 +585,49 @@ fn trace_wheel_load(w: usize, load: &WearLoad, profile: &Profile, step_m: f64) {
         depth * step_m * 1e3,
         profile.points()[node].x * 1e3
     );
+}
+
+/// Halvings of a step whose profile update folds or loops a profile before the trajectory
+/// fails: six (a 64th of the step). Removal along the normals is a first-order picture of
+/// wear that holds while the depth changes slowly against the arc length and the curvature
+/// radius; a fold or loop says the step broke that, and a shorter step of the same load is
+/// the same physics within it. With the default Gaussian smoothing no bundled case needs it.
+const FOLD_HALVINGS: usize = 6;
+
+/// Every profile updated by its load scaled to `step`; on a fold or a self-intersection, the
+/// step halved (up to [`FOLD_HALVINGS`] times). The step taken and the new profiles, or the
+/// index of the profile that could not be updated and why.
+fn update_halving_on_folds(
+    profiles: &[Profile],
+    loads: &[WearLoad],
+    step: f64,
+    smoothing: &Smoothing,
+    nodes: usize,
+    scratch: &mut UpdateScratch,
+) -> Result<(f64, Vec<Profile>), (usize, GeometryError)> {
+    let mut step = step;
+    let mut halvings = 0;
+    loop {
+        let updated: Result<Vec<Profile>, (usize, GeometryError)> = profiles
+            .iter()
+            .zip(loads)
+            .enumerate()
+            .map(|(k, (profile, load))| {
+                update_profile(profile, &load.scaled_depth(step), smoothing, nodes, scratch)
+                    .map_err(|e| (k, e))
+            })
+            .collect();
+        match updated {
+            Ok(p) => return Ok((step, p)),
+            Err((_, GeometryError::Fold { .. } | GeometryError::SelfIntersection { .. }))
+                if halvings < FOLD_HALVINGS =>
+            {
+                halvings += 1;
+                step *= 0.5;
+            }
+            Err(e) => return Err(e),
+        }
+    }
 }
 
 fn lerp(a: f64, b: f64, f: f64) -> f64 {
@@ -778,21 +821,18 @@ impl<'a> RailTrajectory<'a> {
             return Ok(());
         };
         let last = self.steps.last().expect("never empty");
-        let mut profiles = Vec::with_capacity(2);
-        for (k, load) in loads.iter().enumerate() {
-            let depth = load.scaled_depth(step);
-            profiles.push(
-                update_profile(
-                    &last.profiles[k],
-                    &depth,
-                    &self.settings.smoothing,
-                    self.settings.rail_nodes,
-                    &mut self.scratch,
-                )
-                .map_err(|e| format!("rail update at {:.0} axle passages: {e}", last.passages))?,
-            );
-        }
-        let profiles: [Profile; 2] = [profiles[0].clone(), profiles[1].clone()];
+        let (step, profiles) = update_halving_on_folds(
+            &last.profiles,
+            &loads,
+            step,
+            &self.settings.smoothing,
+            self.settings.rail_nodes,
+            &mut self.scratch,
+        )
+        .map_err(|(_, e)| format!("rail update at {:.0} axle passages: {e}", last.passages))?;
+        let profiles: [Profile; 2] = profiles
+            .try_into()
+            .map_err(|_| "a rail update returned other than two rails".to_string())?;
         let depths = [
             self.grids[0].depths_of(&profiles[0]),
             self.grids[1].depths_of(&profiles[1]),

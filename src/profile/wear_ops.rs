@@ -131,6 +131,82 @@ pub fn smooth_depth(
     Ok(())
 }
 
+/// Truncation of the Gaussian kernel of [`smooth_depth_gaussian`], in standard deviations: the
+/// weight beyond 4σ is 6·10⁻⁵ of the total, and the truncated kernel is renormalised, so the
+/// area is still conserved exactly.
+pub const GAUSSIAN_TRUNCATION_SIGMAS: f64 = 4.0;
+
+/// Smooths a depth distribution with a Gaussian kernel of standard deviation `sigma_m` over
+/// arc length, conserving the worn area Σ d_i w_i exactly (to rounding) and keeping the depth
+/// non-negative.
+///
+/// Same construction as [`smooth_depth`] with a Gaussian in place of the box: each point's
+/// worn area `m_i = d_i w_i` is spread over its neighbours with weights `g(s_j − s_i) w_j`
+/// normalised to one over the points that exist (so nothing is lost at the profile ends):
+/// `d'_j = Σ_i m_i g(s_j − s_i) / W_i`, `W_i = Σ_k g(s_k − s_i) w_k`. Unlike the box, whose
+/// output of a one-node spike is a rectangle with walls one node spacing wide, the output is
+/// smooth: its slope is at most ≈ 0.61·d'_max/σ, so a removal along the normals turns the
+/// surface by a small angle instead of cutting a wall into it (issue 21: walls folded over
+/// step after step into loops on the rails' gauge faces). `sigma_m = 0` returns the depth.
+///
+/// Written by hand: the kernel runs over a non-uniform arc-length grid with a per-point
+/// normalisation, which no convolution crate offers; O(n·k) with k the points within 4σ.
+pub fn smooth_depth_gaussian(
+    arc_length: &[f64],
+    depth: &[f64],
+    sigma_m: f64,
+    out: &mut Vec<f64>,
+) -> Result<(), GeometryError> {
+    if sigma_m.is_nan() || sigma_m < 0.0 {
+        return Err(GeometryError::NonPositive {
+            what: "Gaussian smoothing width",
+            value: sigma_m,
+        });
+    }
+    let n = arc_length.len();
+    if depth.len() != n {
+        return Err(GeometryError::DepthLength {
+            got: depth.len(),
+            expected: n,
+        });
+    }
+    out.clear();
+    if sigma_m == 0.0 {
+        out.extend_from_slice(depth);
+        return Ok(());
+    }
+    let reach = GAUSSIAN_TRUNCATION_SIGMAS * sigma_m;
+    let kernel = |ds: f64| {
+        let u = ds / sigma_m;
+        if u.abs() > GAUSSIAN_TRUNCATION_SIGMAS {
+            0.0
+        } else {
+            (-0.5 * u * u).exp()
+        }
+    };
+    let mut w = Vec::with_capacity(n);
+    trapezoid_weights(arc_length, &mut w);
+    out.resize(n, 0.0);
+    let mut window = WindowWalker::default();
+    for i in 0..n {
+        let (lo, hi) = window.advance(arc_length, i, reach);
+        if depth[i] == 0.0 {
+            continue;
+        }
+        let s = arc_length[i];
+        let total: f64 = (lo..=hi).map(|k| kernel(arc_length[k] - s) * w[k]).sum();
+        if total <= 0.0 {
+            out[i] += depth[i];
+            continue;
+        }
+        let q = depth[i] * w[i] / total;
+        for j in lo..=hi {
+            out[j] += q * kernel(arc_length[j] - s);
+        }
+    }
+    Ok(())
+}
+
 /// Two running pointers giving, for increasing `i`, the inclusive index range of points
 /// within `h` of point `i` in arc length.
 #[derive(Default)]
@@ -293,5 +369,9 @@ pub fn remove_and_reparameterise(
         let d = depth[i] + f * (depth[i + 1] - depth[i]);
         points.push(c.point - normal * d);
     }
-    Profile::new_locally_checked(profile.kind(), points)
+    // The full check, self-intersection included: the fold guard above sees one segment
+    // against its own old direction only, and a wall turned a little further every step can
+    // close into a loop that no single step reverses (issue 21). A looped profile has inward
+    // normals pointing into the air, and the next removal would add material.
+    Profile::new(profile.kind(), points)
 }

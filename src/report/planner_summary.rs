@@ -402,6 +402,31 @@ fn cache_section(s: &mut String, f: &Forecast) {
         c.computed,
         num(100.0 * c.hit_rate(), 1)
     );
+    // Issue 15: no solver stall is accepted silently. What the steady-curving solves of the
+    // reference trajectories did is stated beside the forecast, so a reader sees how much
+    // of it rests on an equilibrium below the strict tolerance or on a previous state's loads.
+    let _ = writeln!(
+        s,
+        "## Steady-curving solves
+"
+    );
+    let _ = writeln!(
+        s,
+        "- {} solves stalled on a warm start and reused their cell's loads of the previous \
+         state;\n- {} wide-curve cells (R ≥ {} m) found no equilibrium and were taken as \
+         unworn;\n- largest equilibrium residual accepted: {} of the vehicle weight (strict \
+         tolerance {:e}).\n",
+        c.reused_solves,
+        c.unworn_cells,
+        crate::planner::trajectory::UNWORN_IF_UNSOLVED_RADIUS_M,
+        sci(c.worst_residual),
+        crate::vehicle::curving::RESIDUAL_TOLERANCE
+    );
+}
+
+/// A small positive number in scientific notation with two significant digits.
+fn sci(x: f64) -> String {
+    format!("{x:.1e}")
 }
 
 /// One line about a file of the folder.

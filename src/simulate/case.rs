@@ -29,7 +29,7 @@
 //! local_model = "fastsim"               # fastsim | fastrip: the local patch solution
 //! window_m = [60.0, 160.0]              # optional: stations sampled for wear (default: all)
 //! sample_step_m = 0.5
-//! smoothing = { method = "moving_average", window_mm = 2.0 }   # optional
+//! smoothing = { method = "gaussian", sigma_mm = 1.0 }   # optional (or moving_average, window_mm)
 //! step = { strategy = "adaptive", wheel_depth_mm = 0.1, rail_depth_mm = 0.05, max_wheel_km = 2000.0, max_rail_axle_passages = 3000.0 }
 //!
 //! [run]

@@ -3,6 +3,8 @@
 //! re-parameterise by arc length. The geometry lives in [`crate::profile::wear_ops`].
 //!
 //! Smoothing choices (closed set):
+//! * `gaussian` (default): area-conserving Gaussian kernel of a standard deviation in mm,
+//!   smooth where the box is not (issue 21; [`crate::profile::wear_ops::smooth_depth_gaussian`]);
 //! * `moving_average`: area-conserving moving average of a window in mm (seed 004);
 //! * `parabolic_spline`: the C1 piecewise-parabola smoothing of seed 003 §5 — a quadratic
 //!   B-spline fitted to the depth by least squares with the trapezoid weights of the nodes.
@@ -14,7 +16,7 @@ use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
 use crate::profile::wear_ops::{
-    check_depth, remove_and_reparameterise, smooth_depth, trapezoid_weights,
+    check_depth, remove_and_reparameterise, smooth_depth, smooth_depth_gaussian, trapezoid_weights,
 };
 use crate::profile::{GeometryError, Profile, MM};
 
@@ -23,16 +25,21 @@ use crate::profile::{GeometryError, Profile, MM};
 #[serde(tag = "method", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Smoothing {
     None,
+    Gaussian { sigma_mm: f64 },
     MovingAverage { window_mm: f64 },
     ParabolicSpline { knot_spacing_mm: f64 },
 }
 
 impl Default for Smoothing {
-    /// A 2 mm window: about the width of a small contact patch, wide enough to remove the
-    /// single-strip ripple of a 20-strip FASTSIM grid, narrow against the ≈ 10–70 mm width of
-    /// wear bands.
+    /// A Gaussian of σ = 1 mm. The contact resolves no feature narrower than its patch, and
+    /// the narrowest Hertzian patches of the bundled cases (flange contact) are b ≈ 1–2 mm
+    /// across half-width; σ = 1 mm removes the single-strip ripple of a 20-strip FASTSIM grid
+    /// and the one-node spikes of the wear map's seizure region, and stays narrow against the
+    /// ≈ 10–70 mm width of wear bands. A step sized on the smoothed depth D turns the surface
+    /// by at most ≈ 0.61·D/σ (0.18 rad for D = 0.3 mm). (Until issue 21 the default was a
+    /// 2 mm box, whose walls one node wide folded the rails' gauge faces into loops.)
     fn default() -> Self {
-        Smoothing::MovingAverage { window_mm: 2.0 }
+        Smoothing::Gaussian { sigma_mm: 1.0 }
     }
 }
 
@@ -49,6 +56,9 @@ impl Smoothing {
                 out.clear();
                 out.extend_from_slice(depth);
                 Ok(())
+            }
+            Smoothing::Gaussian { sigma_mm } => {
+                smooth_depth_gaussian(profile.arc_length(), depth, sigma_mm * MM, out)
             }
             Smoothing::MovingAverage { window_mm } => {
                 smooth_depth(profile.arc_length(), depth, window_mm * MM, out)
