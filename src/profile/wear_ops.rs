@@ -77,6 +77,29 @@ pub fn remove_along_normals(profile: &Profile, depth: &[f64]) -> Result<Profile,
     Profile::new_locally_checked(profile.kind(), moved)
 }
 
+/// The point count of a smoothing's input, or why it is refused: a width (m) that is NaN or
+/// negative (`what` names it), or one depth per point missing.
+fn check_smoothing_input(
+    what: &'static str,
+    width_m: f64,
+    arc_length: &[f64],
+    depth: &[f64],
+) -> Result<usize, GeometryError> {
+    if width_m.is_nan() || width_m < 0.0 {
+        return Err(GeometryError::NonPositive {
+            what,
+            value: width_m,
+        });
+    }
+    if depth.len() != arc_length.len() {
+        return Err(GeometryError::DepthLength {
+            got: depth.len(),
+            expected: arc_length.len(),
+        });
+    }
+    Ok(arc_length.len())
+}
+
 /// Smooths a depth distribution with a moving average of total width `window_m` over arc
 /// length, conserving the worn area Σ d_i w_i exactly (to rounding).
 ///
@@ -91,19 +114,7 @@ pub fn smooth_depth(
     window_m: f64,
     out: &mut Vec<f64>,
 ) -> Result<(), GeometryError> {
-    if window_m.is_nan() || window_m < 0.0 {
-        return Err(GeometryError::NonPositive {
-            what: "smoothing window",
-            value: window_m,
-        });
-    }
-    let n = arc_length.len();
-    if depth.len() != n {
-        return Err(GeometryError::DepthLength {
-            got: depth.len(),
-            expected: n,
-        });
-    }
+    let n = check_smoothing_input("smoothing window", window_m, arc_length, depth)?;
     let h = 0.5 * window_m;
     // Cell boundaries: the trapezoid weight of point k is b(k+1) − b(k), and the weight of a
     // window lo..=hi telescopes to b(hi+1) − b(lo), so no prefix sum of weights is needed.
@@ -157,19 +168,7 @@ pub fn smooth_depth_gaussian(
     sigma_m: f64,
     out: &mut Vec<f64>,
 ) -> Result<(), GeometryError> {
-    if sigma_m.is_nan() || sigma_m < 0.0 {
-        return Err(GeometryError::NonPositive {
-            what: "Gaussian smoothing width",
-            value: sigma_m,
-        });
-    }
-    let n = arc_length.len();
-    if depth.len() != n {
-        return Err(GeometryError::DepthLength {
-            got: depth.len(),
-            expected: n,
-        });
-    }
+    let n = check_smoothing_input("Gaussian smoothing width", sigma_m, arc_length, depth)?;
     out.clear();
     if sigma_m == 0.0 {
         out.extend_from_slice(depth);

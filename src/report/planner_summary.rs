@@ -405,18 +405,21 @@ fn cache_section(s: &mut String, f: &Forecast) {
     // Issue 15: no solver stall is accepted silently. What the steady-curving solves of the
     // reference trajectories did is stated beside the forecast, so a reader sees how much
     // of it rests on an equilibrium below the strict tolerance or on a previous state's loads.
+    let _ = writeln!(s, "## Steady-curving solves\n");
+    let share = if c.computed == 0 {
+        0.0
+    } else {
+        100.0 * c.reused_solves as f64 / c.computed as f64
+    };
     let _ = writeln!(
         s,
-        "## Steady-curving solves
-"
-    );
-    let _ = writeln!(
-        s,
-        "- {} solves stalled on a warm start and reused their cell's loads of the previous \
-         state;\n- {} wide-curve cells (R ≥ {} m) found no equilibrium and were taken as \
-         unworn;\n- largest equilibrium residual accepted: {} of the vehicle weight (strict \
-         tolerance {:e}).\n",
+        "- {} of the {} solves ({} %) stalled on a warm start and reused their cell's loads \
+         of the previous state;\n- {} wide-curve cells (R ≥ {} m) found no equilibrium and \
+         were taken as unworn;\n- largest equilibrium residual accepted: {} of the vehicle \
+         weight (strict tolerance {:e}).\n",
         c.reused_solves,
+        c.computed,
+        num(share, 1),
         c.unworn_cells,
         crate::planner::trajectory::UNWORN_IF_UNSOLVED_RADIUS_M,
         sci(c.worst_residual),
