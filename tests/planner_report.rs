@@ -810,3 +810,33 @@ fn one_and_two_threads_give_identical_bytes() {
     };
     assert_eq!(run(1, "threads-1"), run(2, "threads-2"));
 }
+
+/// The summary states what the steady-curving solves did (issue 15: no stall accepted
+/// silently): every count of the cache statistics, and each stall count as a share of all
+/// solves (recounted here: 11 of 250 is 4.4 %, 7 of 250 is 2.8 %).
+#[test]
+fn the_summary_counts_the_solves_by_outcome() {
+    let mut result = whole();
+    result.cache = CacheStats {
+        requests: 1000,
+        computed: 250,
+        worst_residual: 3.2e-3,
+        reused_solves: 7,
+        unworn_cells: 2,
+        accepted_stalls: 11,
+    };
+    let files = forecast_files(&result, "solve-counts");
+    let summary = text(&files, "summary.md");
+    assert!(summary.contains("## Steady-curving solves"), "{summary}");
+    assert!(summary.contains("- 250 solves in all;"), "{summary}");
+    assert!(summary.contains("- 11 (4.4 %) stalled above"), "{summary}");
+    assert!(
+        summary.contains("- 7 (2.8 %) stalled above that"),
+        "{summary}"
+    );
+    assert!(summary.contains("- 2 wide-curve cells"), "{summary}");
+    assert!(
+        summary.contains("3.2e-3 of the vehicle weight"),
+        "{summary}"
+    );
+}

@@ -58,6 +58,14 @@ impl LoadCore<'_> {
         }
     }
 
+    /// Solves accepted above the strict tolerance so far (0 for time-domain runs).
+    pub fn accepted_stalls(&self) -> u64 {
+        match self {
+            LoadCore::QuasiStatic(core) => core.accepted_stalls,
+            LoadCore::TimeDomain(_) => 0,
+        }
+    }
+
     /// Drops the contact tables not built on `wheels`.
     pub fn retain_tables(&mut self, wheels: &[ProfileId]) {
         match self {

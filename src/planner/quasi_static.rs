@@ -19,7 +19,7 @@ use crate::fleet::VehicleType;
 use crate::operation::LeadingEnd;
 use crate::profile::Profile;
 use crate::simulate::{wear_fastsim_options, LocalPatchModel, PatchWear};
-use crate::vehicle::curving::{steady_curving_within, CurvingCase, WarmStart};
+use crate::vehicle::curving::{steady_curving_within, CurvingCase, WarmStart, RESIDUAL_TOLERANCE};
 use crate::vehicle::setup::{vehicle_contacts, Rails, TableCache};
 use crate::vehicle::{DynamicsSettings, VehicleModel};
 use crate::wear::accumulate::{PlacedPatch, RunAccumulator};
@@ -227,6 +227,9 @@ pub struct QuasiStaticCore<'a> {
     pub cache: TableCache,
     /// Largest equilibrium residual accepted so far.
     pub worst_residual: f64,
+    /// Solves accepted above the strict tolerance ([`RESIDUAL_TOLERANCE`]) but below
+    /// [`ACCEPTED_RESIDUAL`]: stalls whose best iterate was taken.
+    pub accepted_stalls: u64,
     patch: PatchWear,
 }
 
@@ -252,6 +255,7 @@ impl<'a> QuasiStaticCore<'a> {
             law,
             cache: TableCache::with_half_range(PLANNER_TABLE_HALF_RANGE_M),
             worst_residual: 0.0,
+            accepted_stalls: 0,
             patch: PatchWear::new(),
         }
     }
@@ -309,6 +313,9 @@ impl<'a> QuasiStaticCore<'a> {
         )
         .map_err(|e| provider_err(&e))?;
         self.worst_residual = self.worst_residual.max(solution.residual);
+        if solution.residual >= RESIDUAL_TOLERANCE {
+            self.accepted_stalls += 1;
+        }
         let wheel_grids: Vec<WearGrid> = wheels.iter().map(WearGrid::new).collect();
         let rail_grids = [
             WearGrid::new(&rails.profiles[0]),

@@ -301,6 +301,10 @@ pub struct CacheStats {
     /// Wide-curve cells without an equilibrium, taken as unworn.
     #[serde(default)]
     pub unworn_cells: u64,
+    /// Solves that stalled above the strict residual tolerance and whose best iterate was
+    /// accepted (below the planner's accepted residual).
+    #[serde(default)]
+    pub accepted_stalls: u64,
 }
 
 impl CacheStats {

@@ -52,6 +52,8 @@ pub struct SolveCounts {
     pub dropped: u64,
     /// Largest equilibrium residual accepted.
     pub worst_residual: f64,
+    /// Solves accepted above the strict tolerance (their best iterate taken).
+    pub accepted_stalls: u64,
 }
 
 /// Maintenance measures of a wheel state, m.
@@ -516,6 +518,7 @@ impl<'a> WheelTrajectory<'a> {
             reused: self.reused,
             dropped: self.dropped,
             worst_residual: self.core.worst_residual(),
+            accepted_stalls: self.core.accepted_stalls(),
         }
     }
 
@@ -868,6 +871,7 @@ impl<'a> RailTrajectory<'a> {
                 .iter()
                 .map(|t| t.core.worst_residual())
                 .fold(0.0, f64::max),
+            accepted_stalls: self.traffic.iter().map(|t| t.core.accepted_stalls()).sum(),
         }
     }
 

@@ -74,7 +74,8 @@ pub fn remove_along_normals(profile: &Profile, depth: &[f64]) -> Result<Profile,
             });
         }
     }
-    Profile::new_locally_checked(profile.kind(), moved)
+    // The full check: see [`remove_and_reparameterise`].
+    Profile::new(profile.kind(), moved)
 }
 
 /// The point count of a smoothing's input, or why it is refused: a width (m) that is NaN or

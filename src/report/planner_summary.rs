@@ -406,24 +406,30 @@ fn cache_section(s: &mut String, f: &Forecast) {
     // reference trajectories did is stated beside the forecast, so a reader sees how much
     // of it rests on an equilibrium below the strict tolerance or on a previous state's loads.
     let _ = writeln!(s, "## Steady-curving solves\n");
-    let share = if c.computed == 0 {
-        0.0
-    } else {
-        100.0 * c.reused_solves as f64 / c.computed as f64
+    let share = |count: u64| {
+        if c.computed == 0 {
+            "0.0".to_string()
+        } else {
+            num(100.0 * count as f64 / c.computed as f64, 1)
+        }
     };
     let _ = writeln!(
         s,
-        "- {} of the {} solves ({} %) stalled on a warm start and reused their cell's loads \
-         of the previous state;\n- {} wide-curve cells (R ≥ {} m) found no equilibrium and \
-         were taken as unworn;\n- largest equilibrium residual accepted: {} of the vehicle \
-         weight (strict tolerance {:e}).\n",
-        c.reused_solves,
+        "- {} solves in all;\n- {} ({} %) stalled above the strict tolerance {:e} and took \
+         their best iterate (residual below {:e} of the vehicle weight);\n- {} ({} %) \
+         stalled above that on a warm start and reused their cell's loads of the previous \
+         state;\n- {} wide-curve cells (R ≥ {} m) found no equilibrium and were taken as \
+         unworn;\n- largest equilibrium residual accepted: {} of the vehicle weight.\n",
         c.computed,
-        num(share, 1),
+        c.accepted_stalls,
+        share(c.accepted_stalls),
+        crate::vehicle::curving::RESIDUAL_TOLERANCE,
+        crate::planner::quasi_static::ACCEPTED_RESIDUAL,
+        c.reused_solves,
+        share(c.reused_solves),
         c.unworn_cells,
         crate::planner::trajectory::UNWORN_IF_UNSOLVED_RADIUS_M,
         sci(c.worst_residual),
-        crate::vehicle::curving::RESIDUAL_TOLERANCE
     );
 }
 

@@ -12,8 +12,13 @@
 //!   1e-8 relative tolerance of the spin balance, below any contact non-linearity) built
 //!   once and then kept current by Broyden's rank-one updates (rebuilt when a step fails to
 //!   descend), LU solve, steps limited to 1 mm of wheelset shift, and backtracking on the
-//!   scaled residual norm. Converged when the scaled residual is below 1e-8 (≈ 4 mN on a
-//!   44 t vehicle).
+//!   scaled max-norm residual. Converged when it is below 1e-8 (≈ 4 mN on a 44 t vehicle).
+//! * A Newton stall is followed by Levenberg–Marquardt from the best iterate (damped
+//!   Gauss–Newton on the smooth merit ‖r‖²/W², with a fresh Jacobian): it still descends
+//!   where a kink of the contact forces leaves the Newton direction useless. Where the residual jumps — a discontinuity of the
+//!   tabulated contact forces in a wheelset's lateral shift, seen as a step of ≈ 0.4 % of
+//!   the weight within 2 µm in a scan of stalled solves — no method converges: the solve
+//!   reports its best residual and the caller decides (see `planner::quasi_static`).
 //! * Trial points with a wheel past its steepest flange point are rejected in the line search,
 //!   so that the solution stays on the physical (rising) branch of the flange.
 //! * Newton starts in two stages: the bodies with the wheelsets held centred (stiff
@@ -53,6 +58,13 @@ const JACOBIAN_REBUILD_EVERY: usize = 25;
 /// could cross the whole tread–flange transition of S1002 on UIC60 (6.0–6.4 mm) at once and
 /// land past the flange's steepest point, which the line search then has to back out of.
 const MAX_WHEELSET_STEP_M: f64 = 1e-3;
+/// Levenberg–Marquardt after a Newton stall: iterations, and the damping's start, floor and
+/// ceiling (relative to the diagonal of JᵀJ; at 1e8 the step is a steepest-descent step far
+/// below any table step, and a fresh Jacobian is tried before giving up).
+const LM_ITERATIONS: usize = 100;
+const LM_INITIAL_DAMPING: f64 = 1e-3;
+const LM_MIN_DAMPING: f64 = 1e-9;
+const LM_MAX_DAMPING: f64 = 1e8;
 /// Forward-difference step (m or rad).
 const JACOBIAN_STEP: f64 = 1e-7;
 /// Margin of arc before and after the vehicle (m).
@@ -481,6 +493,12 @@ impl<'a> Newton<'a> {
         r.amax() / self.weight
     }
 
+    /// Levenberg–Marquardt's merit: the squared Euclidean norm of the residual over the
+    /// weight, smooth where the max-norm has a kink at every change of its largest component.
+    fn merit(&self, r: &DVector<f64>) -> f64 {
+        r.norm_squared() / (self.weight * self.weight)
+    }
+
     fn solve(&mut self, mut q: DVector<f64>) -> Result<DVector<f64>, DynamicsError> {
         let n = q.len();
         let mut r = DVector::zeros(n);
@@ -537,6 +555,15 @@ impl<'a> Newton<'a> {
                 None => break,
             }
         }
+        if norm >= RESIDUAL_TOLERANCE {
+            // Newton stalled (a kink of the contact forces between its iterates): the
+            // damped Gauss–Newton steps of Levenberg–Marquardt from the best point.
+            if let Some((_, best)) = self.best.clone() {
+                q = best;
+                self.residual(&q, &mut r)?;
+                norm = self.levenberg_marquardt(&mut q, &mut r, &mut jacobian)?;
+            }
+        }
         self.residual_norm = norm;
         if norm < RESIDUAL_TOLERANCE {
             self.last_jacobian = Some(jacobian);
@@ -548,8 +575,11 @@ impl<'a> Newton<'a> {
         })
     }
 
-    /// Backtracking from the (limited) full step until the scaled residual falls; the
-    /// accepted point and its norm, its residual left in `trial_r`.
+    /// Backtracking from the (limited) full step until the scaled residual norm falls; the
+    /// accepted point and its norm, its residual left in `trial_r`. (The max-norm, not the
+    /// smooth ‖r‖²: it is exact under mirroring, so a left and a right curve take the same
+    /// path to the same branch where two equilibria exist; with ‖r‖², whose sum rounds
+    /// differently, a mirrored Manchester coach solve reached the other equilibrium.)
     fn line_search(
         &mut self,
         q: &DVector<f64>,
@@ -569,6 +599,77 @@ impl<'a> Newton<'a> {
             alpha *= 0.5;
         }
         None
+    }
+
+    /// Levenberg–Marquardt on the merit from `q` (residual `r`, both updated in place): steps
+    /// solving (JᵀJ + λ·diag JᵀJ) Δ = −Jᵀr, limited like Newton's, accepted when the merit
+    /// falls (λ ÷ 3) and refused otherwise (λ × 4); a fresh forward-difference Jacobian at
+    /// the start and after every refusal streak, Broyden updates in between. Interpolating
+    /// between Newton (λ → 0) and steepest descent (λ large), it still descends where a kink
+    /// of the contact forces leaves the Newton direction useless. Returns the scaled residual
+    /// norm reached.
+    fn levenberg_marquardt(
+        &mut self,
+        q: &mut DVector<f64>,
+        r: &mut DVector<f64>,
+        jacobian: &mut DMatrix<f64>,
+    ) -> Result<f64, DynamicsError> {
+        let n = q.len();
+        let mut trial_r = DVector::zeros(n);
+        self.jacobian(q, r, jacobian)?;
+        let (mut fresh, mut lambda) = (true, LM_INITIAL_DAMPING);
+        let mut norm = self.norm(r);
+        let mut merit = self.merit(r);
+        for _ in 0..LM_ITERATIONS {
+            if norm < RESIDUAL_TOLERANCE {
+                break;
+            }
+            let jt = jacobian.transpose();
+            let mut normal = &jt * &*jacobian;
+            let gradient = &jt * &*r;
+            for i in 0..n {
+                normal[(i, i)] += lambda * normal[(i, i)].max(f64::MIN_POSITIVE);
+            }
+            let step = normal
+                .cholesky()
+                .map(|c| -c.solve(&gradient))
+                .filter(|s| s.iter().all(|v| v.is_finite()));
+            let accepted = step.and_then(|step| {
+                let trial = &*q + self.step_limit(&step) * &step;
+                let ok = self.residual(&trial, &mut trial_r).is_ok()
+                    && !self.climbed()
+                    && self.merit(&trial_r) < merit;
+                ok.then_some(trial)
+            });
+            match accepted {
+                Some(trial) => {
+                    let dq = &trial - &*q;
+                    let dr = &trial_r - &*r;
+                    let denominator = dq.dot(&dq);
+                    if denominator > 0.0 {
+                        let correction = (dr - &*jacobian * &dq) / denominator;
+                        *jacobian += correction * dq.transpose();
+                    }
+                    *q = trial;
+                    std::mem::swap(r, &mut trial_r);
+                    norm = self.norm(r);
+                    merit = self.merit(r);
+                    if self.best.as_ref().is_none_or(|(b, _)| norm < *b) {
+                        self.best = Some((norm, q.clone()));
+                    }
+                    lambda = (lambda / 3.0).max(LM_MIN_DAMPING);
+                    fresh = false;
+                }
+                None if lambda < LM_MAX_DAMPING => lambda *= 4.0,
+                None if !fresh => {
+                    self.jacobian(q, r, jacobian)?;
+                    fresh = true;
+                    lambda = LM_INITIAL_DAMPING;
+                }
+                None => break,
+            }
+        }
+        Ok(norm)
     }
 
     /// Largest fraction of a Newton step that moves no wheelset laterally by more than
