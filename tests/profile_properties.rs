@@ -1,6 +1,8 @@
 //! Property tests of removal + smoothing + re-parameterisation on the S1002 wheel and the
 //! 60E1 rail, with random smooth wear distributions (sums of Gaussian bumps).
 
+mod common;
+
 use proptest::prelude::*;
 use railwear::profile::standard::{s1002, uic60, RailInclination, DEFAULT_SPACING_M};
 use railwear::profile::wear_ops::{
@@ -10,19 +12,7 @@ use railwear::profile::wear_ops::{
 use railwear::profile::{Profile, MM};
 
 fn bumps(profile: &Profile, spec: &[(f64, f64, f64)]) -> Vec<f64> {
-    let length = profile.total_length();
-    profile
-        .arc_length()
-        .iter()
-        .map(|&s| {
-            spec.iter()
-                .map(|&(centre, width_mm, amp_mm)| {
-                    let x = (s - centre * length) / (width_mm * MM);
-                    amp_mm * MM * (-0.5 * x * x).exp()
-                })
-                .sum()
-        })
-        .collect()
+    common::gaussian_bumps(profile, spec)
 }
 
 fn bump_spec() -> impl Strategy<Value = Vec<(f64, f64, f64)>> {

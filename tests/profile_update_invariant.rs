@@ -14,9 +14,12 @@
 //! new spline between them deviates from an exact offset by the spline's interpolation
 //! error (O(h⁴) in the node spacing, ≈ 10⁻⁸ m for 250 nodes on a rail head).
 
+mod common;
+
 use nalgebra::Vector2;
 use proptest::prelude::*;
 use railwear::profile::standard::{s1002, uic60, RailInclination, DEFAULT_SPACING_M};
+use railwear::profile::wear_ops::trim_swallowtails;
 use railwear::profile::{GeometryError, Profile, ProfileKind, MM};
 use railwear::wear::update::{update_profile, Smoothing, UpdateScratch};
 
@@ -88,21 +91,10 @@ fn overhanging_head() -> Profile {
     Profile::new(ProfileKind::Rail, points).unwrap()
 }
 
+/// Gaussian bumps plus one-node spikes `(fraction of the points, amplitude mm)`.
 fn bumps(profile: &Profile, spec: &[(f64, f64, f64)], spikes: &[(f64, f64)]) -> Vec<f64> {
-    let length = profile.total_length();
     let n = profile.len();
-    let mut depth: Vec<f64> = profile
-        .arc_length()
-        .iter()
-        .map(|&s| {
-            spec.iter()
-                .map(|&(centre, width_mm, amp_mm)| {
-                    let x = (s - centre * length) / (width_mm * MM);
-                    amp_mm * MM * (-0.5 * x * x).exp()
-                })
-                .sum()
-        })
-        .collect();
+    let mut depth = common::gaussian_bumps(profile, spec);
     for &(at, amp_mm) in spikes {
         let i = ((at * n as f64) as usize).min(n - 1);
         depth[i] += amp_mm * MM;
@@ -261,4 +253,30 @@ fn an_offset_that_crosses_itself_is_refused() {
     // Half the depth keeps the faces apart: the same update is then accepted and safe.
     let half: Vec<f64> = depth.iter().map(|d| 0.5 * d).collect();
     assert_eq!(check_update(&old, &half, &Smoothing::None), Ok(true));
+}
+
+#[test]
+fn a_swallowtail_is_cut_at_its_crossing() {
+    // A → B → C → D → E … where segment D–E crosses B–C: the loop B–C–D–E closes at the
+    // crossing X, and the outer path A, B, X, E, F, G is what is left. X is checked against
+    // both segments' lines (cross products, 1e-12).
+    let v = |x: f64, y: f64| Vector2::new(x, y);
+    let points = vec![
+        v(0.0, 0.0),
+        v(2.0, 0.0),
+        v(3.0, 1.0),
+        v(2.5, 1.5),
+        v(2.2, -0.5),
+        v(4.0, -0.5),
+        v(6.0, -0.5),
+    ];
+    let trimmed = trim_swallowtails(points.clone()).unwrap();
+    assert_eq!(trimmed.len(), 6);
+    assert_eq!(trimmed[..2], points[..2]);
+    assert_eq!(trimmed[3..], points[4..]);
+    let x = trimmed[2];
+    let cross = |a: Vector2<f64>, b: Vector2<f64>| a.x * b.y - a.y * b.x;
+    assert!(cross(points[2] - points[1], x - points[1]).abs() < 1e-12);
+    assert!(cross(points[4] - points[3], x - points[3]).abs() < 1e-12);
+    assert!(railwear::profile::curve::find_self_intersection(&trimmed).is_none());
 }

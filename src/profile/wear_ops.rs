@@ -372,6 +372,68 @@ pub fn remove_and_reparameterise(
     // The full check, self-intersection included: the fold guard above sees one segment
     // against its own old direction only, and a wall turned a little further every step can
     // close into a loop that no single step reverses (issue 21). A looped profile has inward
-    // normals pointing into the air, and the next removal would add material.
-    Profile::new(profile.kind(), points)
+    // normals pointing into the air, and the next removal would add material. A loop of a
+    // few segments is the swallowtail of an offset deeper than a local radius, and is cut
+    // off (the surface a removal along the normals leaves is the offset's inner envelope);
+    // a larger one is refused.
+    let trimmed = trim_swallowtails(points)?;
+    if trimmed.len() == count {
+        return Profile::new(profile.kind(), trimmed);
+    }
+    let resampled = Profile::new(profile.kind(), trimmed)?.resampled(count)?;
+    Profile::new(profile.kind(), resampled.points().to_vec())
+}
+
+/// Most segments a self-intersection of an updated profile may enclose to be cut off as a
+/// swallowtail: 8 (with 250 nodes, ≈ 5 mm of a wheel, far less than a wear band); a larger
+/// loop is a fold of the surface, not of the offset, and is refused.
+pub const MAX_SWALLOWTAIL_SEGMENTS: usize = 8;
+/// Most swallowtails cut from one profile.
+const MAX_SWALLOWTAILS: usize = 16;
+
+/// Cuts every small loop from a polyline: the points between two crossing segments i < j
+/// (j − i ≤ [`MAX_SWALLOWTAIL_SEGMENTS`]) are replaced by the crossing point. The result is
+/// the polyline's outer path around the loop, every point of which lies on the original
+/// polyline.
+pub fn trim_swallowtails(
+    mut points: Vec<Vector2<f64>>,
+) -> Result<Vec<Vector2<f64>>, GeometryError> {
+    for _ in 0..MAX_SWALLOWTAILS {
+        let Some((first, second)) = super::curve::find_self_intersection(&points) else {
+            return Ok(points);
+        };
+        if second - first > MAX_SWALLOWTAIL_SEGMENTS {
+            return Err(GeometryError::SelfIntersection { first, second });
+        }
+        let crossing = segment_crossing(
+            points[first],
+            points[first + 1],
+            points[second],
+            points[second + 1],
+        );
+        points.splice(first + 1..=second, [crossing]);
+        // A crossing at a segment's end coincides with a point: keep one of them.
+        points.dedup_by(|a, b| (*a - *b).norm() <= 1e-12);
+    }
+    match super::curve::find_self_intersection(&points) {
+        None => Ok(points),
+        Some((first, second)) => Err(GeometryError::SelfIntersection { first, second }),
+    }
+}
+
+/// Crossing point of segments p0p1 and q0q1 (which intersect); for collinear overlapping
+/// segments, the end p1.
+fn segment_crossing(
+    p0: Vector2<f64>,
+    p1: Vector2<f64>,
+    q0: Vector2<f64>,
+    q1: Vector2<f64>,
+) -> Vector2<f64> {
+    let cross = |a: Vector2<f64>, b: Vector2<f64>| a.x * b.y - a.y * b.x;
+    let denominator = cross(p1 - p0, q1 - q0);
+    if denominator == 0.0 {
+        return p1;
+    }
+    let t = (cross(q0 - p0, q1 - q0) / denominator).clamp(0.0, 1.0);
+    p0 + (p1 - p0) * t
 }

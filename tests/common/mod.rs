@@ -240,3 +240,22 @@ pub fn rejected_scenario_variant(
     };
     (file, err)
 }
+
+/// A wear depth of Gaussian bumps on `profile` (m at its points): each `(centre, width_mm,
+/// amplitude_mm)` centred at that fraction of the arc length, with that standard deviation.
+pub fn gaussian_bumps(profile: &railwear::profile::Profile, spec: &[(f64, f64, f64)]) -> Vec<f64> {
+    use railwear::profile::MM;
+    let length = profile.total_length();
+    profile
+        .arc_length()
+        .iter()
+        .map(|&s| {
+            spec.iter()
+                .map(|&(centre, width_mm, amp_mm)| {
+                    let x = (s - centre * length) / (width_mm * MM);
+                    amp_mm * MM * (-0.5 * x * x).exp()
+                })
+                .sum()
+        })
+        .collect()
+}
