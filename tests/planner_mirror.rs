@@ -1,0 +1,84 @@
+//! Mirror symmetry of the planner on the reproduction ring (issue 15): turning the ring's
+//! middle arc from a left into a right curve must not change the forecast, since every
+//! wheel sees the same curves with its sides swapped and the vehicle is symmetric. What is
+//! left is numerical: a steady-curving solve that stalls on one side and not on the other,
+//! or takes another branch. Issue 15's bound: the worst wheel's Sd agrees to ≤ 1 % of its
+//! Sd loss over the whole horizon (2 days, the ring's own 0.05 mm steps). With the 2 mm box
+//! smoothing it was 30 % (0.24 of 0.81 mm); measured now 0.9 %.
+
+mod common;
+
+use std::collections::BTreeMap;
+
+use railwear::planner::engine::{plan, PlanOptions};
+use railwear::planner::record::{PlanResult, SampleOutcome};
+use railwear::planner::Shard;
+use railwear::scenario::Scenario;
+
+/// The ring's scenario in a folder of its own, with the middle arc's radius `middle_m`.
+fn ring(name: &str, middle_m: f64) -> Scenario {
+    let repo = common::repo();
+    let source = repo.join("tests/data/planner_exact");
+    let dir = common::temp_dir(name);
+    let root = format!("{}/", repo.display());
+    for file in ["scenario.toml", "fleet.toml", "network.toml"] {
+        let text = std::fs::read_to_string(source.join(file))
+            .unwrap()
+            .replace("../../../", &root);
+        let text = if file == "network.toml" {
+            mirror_middle_arc(&text, middle_m)
+        } else {
+            text
+        };
+        std::fs::write(dir.join(file), text).unwrap();
+    }
+    Scenario::load(&dir.join("scenario.toml")).unwrap()
+}
+
+/// The network text with section BC's arc radius replaced.
+fn mirror_middle_arc(text: &str, radius_m: f64) -> String {
+    let at = text.find("id = \"BC\"").expect("the ring has a section BC");
+    let key = "radius_m = 300.0";
+    let offset = text[at..].find(key).expect("BC has an arc of 300 m") + at;
+    format!(
+        "{}radius_m = {radius_m:?}{}",
+        &text[..offset],
+        &text[offset + key.len()..]
+    )
+}
+
+/// Sd of every wheel at every snapshot, by (vehicle, class, snapshot).
+fn flange_thickness(result: &PlanResult) -> BTreeMap<(usize, usize, usize), f64> {
+    let out = match &result.records[0].outcome {
+        SampleOutcome::Done(o) => o,
+        SampleOutcome::Failed(f) => panic!("the ring failed: {f:?}"),
+    };
+    out.wheel_measures
+        .iter()
+        .map(|m| ((m.vehicle, m.class, m.snapshot), m.sd_m))
+        .collect()
+}
+
+#[test]
+fn mirroring_the_middle_arc_leaves_the_forecast_within_one_percent_of_the_sd_loss() {
+    let options = PlanOptions {
+        samples: 1,
+        seed: 11,
+        threads: Some(2),
+        shard: Shard::WHOLE,
+        max_minutes: None,
+        progress: false,
+    };
+    let left = flange_thickness(&plan(&ring("mirror-left", 300.0), &options).unwrap());
+    let right = flange_thickness(&plan(&ring("mirror-right", -300.0), &options).unwrap());
+    assert_eq!(left.len(), right.len());
+    let new = left.values().cloned().fold(f64::NEG_INFINITY, f64::max);
+    let loss = left.values().map(|sd| new - sd).fold(0.0, f64::max);
+    let worst = left
+        .iter()
+        .map(|(k, sd)| (sd - right[k]).abs())
+        .fold(0.0, f64::max);
+    eprintln!("mirrored ring: Sd within {worst:e} m of an Sd loss of {loss:e} m");
+    assert!(loss > 1e-3, "the flanges must wear: {loss}");
+    assert!(worst <= 0.01 * loss, "{worst:e} m against {loss:e} m");
+}
