@@ -14,6 +14,8 @@
 //!   rounding-level changes of its inputs (3.5 % seen here; README "Planner cost", solver
 //!   sensitivity).
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 use railwear::network::{virtual_track, Direction, VirtualTrack};
@@ -136,4 +138,61 @@ fn on_the_ring_the_binned_forecast_is_the_curve_band_forecast() {
     eprintln!("binned against curve-band cells: measures within {worst:e} m (Sd loss {worn:e} m)");
     assert!(worn > 1e-4, "the flange must wear");
     assert!(worst < 0.1 * worn, "measures differ by {worst:e} m");
+}
+
+/// Wheel cells do not mix gauges, and each carries its sections' gauge (issue 17's review:
+/// every wheel cell's rails were built with the gauge of section 0). On the test line with
+/// AB and CD both R 300 m arcs, CD at 1445 mm: the band's cells split by gauge, and the
+/// 1445 mm cells run only on CD.
+#[test]
+fn wheel_cells_carry_their_sections_gauge() {
+    let mut network = common::NETWORK_HEAD.to_string();
+    for (id, kind) in [
+        ("DEP", "depot"),
+        ("A", "station"),
+        ("B", "station"),
+        ("C", "station"),
+        ("D", "station"),
+    ] {
+        network.push_str(&common::node(id, kind));
+    }
+    network.push_str(&common::section("AB", "A", "B", 500.0, 300.0));
+    network.push_str(&common::section("BC", "B", "C", 400.0, f64::INFINITY));
+    network.push_str(&common::section("CD", "C", "D", 300.0, 300.0).replace(
+        "[section.geometry]\n",
+        "[section.geometry]\nnominal_gauge_mm = 1445.0\n",
+    ));
+    network.push_str(&common::section("DA", "DEP", "A", 200.0, f64::INFINITY));
+    let dir = common::temp_dir("cell-gauge");
+    let fleet = common::fleet_text(4, common::LINE_OPERATION);
+    let s = Scenario::load(&common::write_scenario(&dir, &network, &fleet)).unwrap();
+    let reference = s
+        .sample_operation(SampleSettings {
+            seed: s.run.seed,
+            sample: REFERENCE_SAMPLE,
+            horizon_days: s.run.horizon_days,
+        })
+        .unwrap();
+    let histories: Vec<_> = reference.histories.iter().collect();
+    let cells = wheel_cells(&s.network, &histories, false, None).unwrap();
+    let cd = s
+        .network
+        .sections()
+        .iter()
+        .position(|x| x.id == "CD")
+        .unwrap();
+    let wide: Vec<&WheelCell> = cells
+        .iter()
+        .filter(|c| (c.gauge_m - 1.445).abs() < 1e-12)
+        .collect();
+    let standard = cells.iter().filter(|c| (c.gauge_m - 1.435).abs() < 1e-12);
+    assert!(!wide.is_empty() && standard.count() > 0, "{cells:?}");
+    assert!(wide.iter().all(|c| c.section == cd), "{wide:?}");
+    assert_eq!(
+        cells.len(),
+        cells
+            .iter()
+            .filter(|c| [1.435, 1.445].iter().any(|g| (c.gauge_m - g).abs() < 1e-12))
+            .count()
+    );
 }

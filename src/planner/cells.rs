@@ -55,11 +55,15 @@ pub struct WheelCell {
     /// The section that contributes most of the cell's length (the first of equals): its
     /// irregularities stand for the cell's in time-domain loads.
     pub section: usize,
+    /// Nominal track gauge of every section in the cell, m (cells do not mix gauges).
+    pub gauge_m: f64,
 }
 
 #[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord)]
 struct CellKey {
     rails: [std::path::PathBuf; 2],
+    /// The sections' nominal gauge, nm (an integer, so the key orders and compares).
+    gauge_nm: i64,
     friction_classes: [FrictionClass; 2],
     radius_bin: i32,
     left: bool,
@@ -151,6 +155,7 @@ pub fn wheel_cells(
             };
             let key = CellKey {
                 rails: rails.clone(),
+                gauge_nm: (section.geometry.nominal_gauge_m() * 1e9).round() as i64,
                 friction_classes,
                 radius_bin,
                 left: !wide && k > 0.0,
@@ -209,6 +214,7 @@ pub fn wheel_cells(
                 friction_classes: key.friction_classes,
                 share: s.length / total,
                 section: s.main_section.1 as usize,
+                gauge_m: key.gauge_nm as f64 * 1e-9,
             }
         })
         .collect())

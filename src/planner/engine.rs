@@ -358,7 +358,9 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
                 cant_m: c.cant_m,
                 speed_mps: c.speed_mps,
                 leading: c.leading,
-                rails: rails_of(&mut files, &c.rails, gauge_of(0))?,
+                // The cell's own gauge: until issue 17's review every wheel cell had the
+                // gauge of section 0.
+                rails: rails_of(&mut files, &c.rails, c.gauge_m)?,
                 friction_classes: c.friction_classes,
                 share: c.share,
                 section: c.section,
