@@ -32,16 +32,20 @@ fn root(rel: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
 }
 
+/// The planner's reference operation of a scenario.
+fn reference_operation(s: &Scenario) -> railwear::scenario::OperationSample {
+    s.sample_operation(SampleSettings {
+        seed: s.run.seed,
+        sample: REFERENCE_SAMPLE,
+        horizon_days: s.run.horizon_days,
+    })
+    .unwrap()
+}
+
 /// Curve-band cells, binned cells and the virtual track of the reference runs.
 fn both_cells(rel: &str) -> (Vec<WheelCell>, Vec<WheelCell>, VirtualTrack) {
     let s = Scenario::load(&root(rel)).unwrap();
-    let reference = s
-        .sample_operation(SampleSettings {
-            seed: s.run.seed,
-            sample: REFERENCE_SAMPLE,
-            horizon_days: s.run.horizon_days,
-        })
-        .unwrap();
+    let reference = reference_operation(&s);
     let histories: Vec<_> = reference.histories.iter().collect();
     let bands = wheel_cells(&s.network, &histories, false, None).unwrap();
     let binned = wheel_cells(&s.network, &histories, false, Some(&s.virtual_track)).unwrap();
@@ -146,33 +150,17 @@ fn on_the_ring_the_binned_forecast_is_the_curve_band_forecast() {
 /// 1445 mm cells run only on CD.
 #[test]
 fn wheel_cells_carry_their_sections_gauge() {
-    let mut network = common::NETWORK_HEAD.to_string();
-    for (id, kind) in [
-        ("DEP", "depot"),
-        ("A", "station"),
-        ("B", "station"),
-        ("C", "station"),
-        ("D", "station"),
-    ] {
-        network.push_str(&common::node(id, kind));
-    }
-    network.push_str(&common::section("AB", "A", "B", 500.0, 300.0));
-    network.push_str(&common::section("BC", "B", "C", 400.0, f64::INFINITY));
-    network.push_str(&common::section("CD", "C", "D", 300.0, 300.0).replace(
+    let curve_cd = common::section("CD", "C", "D", 300.0, 300.0).replace(
         "[section.geometry]\n",
         "[section.geometry]\nnominal_gauge_mm = 1445.0\n",
-    ));
-    network.push_str(&common::section("DA", "DEP", "A", 200.0, f64::INFINITY));
+    );
+    let network =
+        common::line_network().replace(&common::section("CD", "C", "D", 300.0, -120.0), &curve_cd);
+    assert!(network.contains("1445"), "the line network's CD moved");
     let dir = common::temp_dir("cell-gauge");
     let fleet = common::fleet_text(4, common::LINE_OPERATION);
     let s = Scenario::load(&common::write_scenario(&dir, &network, &fleet)).unwrap();
-    let reference = s
-        .sample_operation(SampleSettings {
-            seed: s.run.seed,
-            sample: REFERENCE_SAMPLE,
-            horizon_days: s.run.horizon_days,
-        })
-        .unwrap();
+    let reference = reference_operation(&s);
     let histories: Vec<_> = reference.histories.iter().collect();
     let cells = wheel_cells(&s.network, &histories, false, None).unwrap();
     let cd = s
