@@ -282,6 +282,7 @@ fn evolve_past_the_planner(
     let settings = &scenario.planner;
     let evolution = EvolutionSettings {
         step: settings.step,
+        step_depth: settings.step_depth,
         smoothing: Smoothing::default(),
         wheel_nodes: settings.wheel_nodes,
         rail_nodes: settings.rail_nodes,

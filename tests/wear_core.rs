@@ -17,7 +17,8 @@ use railwear::wear::load::{LoadBasis, WearGrid, WearLoad};
 use railwear::wear::patch::{local_strip_wear, StripWear};
 use railwear::wear::step::StepStrategy;
 use railwear::wear::{
-    evolve_wheel, EvolutionError, EvolutionSettings, PairLoads, Smoothing, WearLoadProvider,
+    evolve_wheel, EvolutionError, EvolutionSettings, PairLoads, Smoothing, StepDepth,
+    WearLoadProvider,
 };
 
 /// A hand-made grid in full sliding: every element has pressure `p` and slip speed `v`.
@@ -516,5 +517,58 @@ fn strips_beyond_the_profile_are_counted_as_lost() {
         (load.area(&grid) - 1e-9).abs() < 1e-21,
         "area {}",
         load.area(&grid)
+    );
+}
+
+/// Largest depth of `next` below `previous` along `previous`'s normals (m).
+fn removed_depth(previous: &Profile, next: &Profile) -> f64 {
+    railwear::profile::wear_ops::depth_along_normals(previous, next)
+        .into_iter()
+        .flatten()
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn a_step_sized_on_the_smoothed_depth_removes_its_depth_limit() {
+    // A band of 0.3 mm (narrower than the σ = 1 mm Gaussian smoothing): sized on the raw
+    // load, a step removes only the smoothed fraction of the 0.1 mm limit; sized on the
+    // smoothed load (`step_depth = smoothed`, as the planner), it removes the limit itself at
+    // its deepest point. Measured independently as the largest normal depth between the two
+    // profiles: the removal is along the old normals, so they agree to the re-fit of the
+    // spline (≪ 1 %); tolerance 1 % of the limit.
+    let wheel = s1002(DEFAULT_SPACING_M).unwrap().resampled(700).unwrap();
+    let rail = uic60(RailInclination::OneIn40, DEFAULT_SPACING_M).unwrap();
+    let mut narrow = GaussianBand {
+        centre_y: 5e-3,
+        width: 0.3e-3,
+        peak_per_m: 2e-8,
+    };
+    let mut settings = adaptive(0.1);
+    settings.smoothing = Smoothing::default();
+    let raw = evolve_wheel(&mut narrow, &wheel, &rail, 200e3, &settings).unwrap();
+    settings.step_depth = StepDepth::Smoothed;
+    let smoothed = evolve_wheel(&mut narrow, &wheel, &rail, 200e3, &settings).unwrap();
+    let limit = 0.1 * MM;
+    let removed = |snaps: &[railwear::wear::Snapshot]| -> Vec<f64> {
+        snaps
+            .windows(2)
+            .map(|w| removed_depth(&w[0].profile, &w[1].profile))
+            .collect()
+    };
+    let (raw_removed, smoothed_removed) = (removed(&raw), removed(&smoothed));
+    // Every full step (the last one is cut to the total).
+    assert!(smoothed_removed.len() > 5, "{smoothed_removed:?}");
+    for d in &smoothed_removed[..smoothed_removed.len() - 1] {
+        assert!((d - limit).abs() < 0.01 * limit, "removed {} mm", d / MM);
+    }
+    assert!(
+        raw_removed.iter().all(|d| *d < 0.5 * limit),
+        "{raw_removed:?}"
+    );
+    assert!(
+        smoothed.len() < raw.len() / 2,
+        "{} vs {} steps",
+        smoothed.len(),
+        raw.len()
     );
 }

@@ -254,16 +254,9 @@ impl LoadModel {
     }
 }
 
-/// Which depth of a wear load the step's depth limit bounds.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum StepDepth {
-    /// The load as computed (seeds 000 and 002).
-    #[default]
-    Raw,
-    /// The load after the update's smoothing: the depth the profile loses.
-    Smoothed,
-}
+/// Which depth of a wear load the step's depth limit bounds (defined with the step
+/// strategies, which the single-section evolution shares).
+pub use crate::wear::StepDepth;
 
 /// How the wheel positions of a vehicle evolve.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]

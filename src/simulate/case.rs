@@ -31,6 +31,7 @@
 //! sample_step_m = 0.5
 //! smoothing = { method = "gaussian", sigma_mm = 1.0 }   # optional (or moving_average, window_mm)
 //! step = { strategy = "adaptive", wheel_depth_mm = 0.1, rail_depth_mm = 0.05, max_wheel_km = 2000.0, max_rail_axle_passages = 3000.0 }
+//! step_depth = "raw"                    # or "smoothed": the limit bounds the smoothed depth
 //!
 //! [run]
 //! mode = "rail"                         # rail | wheel | combined (seed 000 Fig. 8)
@@ -42,7 +43,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
-use crate::wear::{Smoothing, StepStrategy, WearLaw};
+use crate::wear::{Smoothing, StepDepth, StepStrategy, WearLaw};
 
 /// Which rail evolves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
@@ -123,6 +124,9 @@ pub struct WearSpec {
     pub smoothing: Option<Smoothing>,
     #[serde(default)]
     pub step: Option<StepStrategy>,
+    /// What the adaptive step's depth limit bounds (`raw` or `smoothed`; default raw).
+    #[serde(default)]
+    pub step_depth: StepDepth,
 }
 
 /// What is evolved.

@@ -157,6 +157,7 @@ pub fn prepare(file: &Path) -> Result<PreparedCase, SimulateError> {
     if let Some(smoothing) = spec.wear.smoothing {
         evolution.smoothing = smoothing;
     }
+    evolution.step_depth = spec.wear.step_depth;
     let axles = vehicle.axle_loads_n();
     let axle_load_t = axles.iter().sum::<f64>() / axles.len() as f64 / GRAVITY_MPS2 / 1e3;
     Ok(PreparedCase {

@@ -14,7 +14,7 @@
 //! update (smoothing, removal along the normal, re-parameterisation).
 
 use super::load::WearLoad;
-use super::step::StepStrategy;
+use super::step::{StepDepth, StepStrategy};
 use super::update::{update_profile, Smoothing, UpdateScratch};
 use crate::profile::{GeometryError, Profile};
 
@@ -53,6 +53,9 @@ pub enum EvolutionError {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EvolutionSettings {
     pub step: StepStrategy,
+    /// What the adaptive step's depth limit bounds: the load as computed, or after the
+    /// smoothing (as the planner's `step_depth`).
+    pub step_depth: StepDepth,
     pub smoothing: Smoothing,
     /// Points of the wheel and rail profiles after each update.
     pub wheel_nodes: usize,
@@ -65,6 +68,7 @@ impl Default for EvolutionSettings {
     fn default() -> Self {
         Self {
             step: StepStrategy::default(),
+            step_depth: StepDepth::Raw,
             smoothing: Smoothing::default(),
             wheel_nodes: 700,
             rail_nodes: 500,
@@ -208,7 +212,17 @@ fn step_until(
         if load.max_depth() <= 0.0 && matches!(settings.step, StepStrategy::Adaptive { .. }) {
             return Err(EvolutionError::NoWear);
         }
-        let amount = size(&settings.step, &load, total - done);
+        let amount = match settings.step_depth {
+            StepDepth::Raw => size(&settings.step, &load, total - done),
+            StepDepth::Smoothed => {
+                let mut smoothed = load.clone();
+                settings
+                    .smoothing
+                    .apply(current, &load.depth, &mut smoothed.depth)
+                    .map_err(|source| EvolutionError::Update { step, source })?;
+                size(&settings.step, &smoothed, total - done)
+            }
+        };
         done += amount;
         let next = advance(
             current,

@@ -25,5 +25,5 @@ pub use evolution::{
 };
 pub use law::{Lubrication, WearLaw};
 pub use load::{LoadBasis, WearGrid, WearLoad};
-pub use step::StepStrategy;
+pub use step::{StepDepth, StepStrategy};
 pub use update::Smoothing;

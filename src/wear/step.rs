@@ -135,3 +135,16 @@ pub fn tonnage_t(axle_passages: f64, axle_load_t: f64) -> f64 {
 pub fn axle_passages_for_mgt(mgt: f64, axle_load_t: f64) -> f64 {
     mgt * 1e6 / axle_load_t
 }
+
+/// Which depth of a wear load an adaptive step's depth limit bounds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize, serde::Serialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum StepDepth {
+    /// The load as computed (seeds 000 and 002).
+    #[default]
+    Raw,
+    /// The load after the update's smoothing: the depth the profile loses. Where a contact
+    /// band is narrower than the smoothing, the raw peak can be several times what the step
+    /// removes, and a step sized on it is that much shorter than the depth limit asks.
+    Smoothed,
+}
