@@ -464,37 +464,37 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
         }
     }
     let p = &scenario.planner;
-    let layout =
-        PlanLayout {
-            scenario: scenario.name.clone(),
-            scenario_file: scenario.source.display().to_string(),
-            seed: options.seed,
-            samples: options.samples,
-            horizon_days: scenario.run.horizon_days as f64,
-            snapshot_days: p.snapshot_days.clone(),
-            wheel_classes,
-            rails: rails_info,
-            vehicles,
-            sampled_inputs: vec![
-                "operation history per sample (semi-Markov routing, sojourns, payloads)".into(),
-                format!(
-                    "friction state per sample from the collective {}{}",
-                    p.friction
-                        .iter()
-                        .map(|(m, w)| format!("μ {m:.2} (p {w:.2})"))
-                        .collect::<Vec<_>>()
-                        .join(", "),
-                    lubricated_text(scenario)
-                ),
-                format!(
-                    "wear-coefficient factor per sample, log-normal, median 1, log-sd {}",
-                    p.wear_log_sd
-                ),
-            ]
-            .into_iter()
-            .chain(realisation_text(&p.loads))
-            .collect(),
-            settings: vec![
+    let smoothing = format!("{:?}", p.smoothing);
+    let layout = PlanLayout {
+        scenario: scenario.name.clone(),
+        scenario_file: scenario.source.display().to_string(),
+        seed: options.seed,
+        samples: options.samples,
+        horizon_days: scenario.run.horizon_days as f64,
+        snapshot_days: p.snapshot_days.clone(),
+        wheel_classes,
+        rails: rails_info,
+        vehicles,
+        sampled_inputs: vec![
+            "operation history per sample (semi-Markov routing, sojourns, payloads)".into(),
+            format!(
+                "friction state per sample from the collective {}{}",
+                p.friction
+                    .iter()
+                    .map(|(m, w)| format!("μ {m:.2} (p {w:.2})"))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                lubricated_text(scenario)
+            ),
+            format!(
+                "wear-coefficient factor per sample, log-normal, median 1, log-sd {}",
+                p.wear_log_sd
+            ),
+        ]
+        .into_iter()
+        .chain(realisation_text(&p.loads))
+        .collect(),
+        settings: vec![
             ("wear law".into(), format!("{:?}", p.wear_law)),
             ("step".into(), format!("{:?}", p.step)),
             (
@@ -504,7 +504,7 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
                     StepDepth::Smoothed => "the largest depth removed after smoothing".into(),
                 },
             ),
-            ("smoothing of each step's depth".into(), format!("{:?}", p.smoothing)),
+            ("smoothing of each step's depth".into(), smoothing),
             (
                 "profile nodes (wheel, rail)".into(),
                 format!("{}, {}", p.wheel_nodes, p.rail_nodes),
@@ -558,7 +558,7 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
                     .into(),
             ),
         ],
-        };
+    };
     Ok(Prepared {
         layout,
         models,

@@ -39,7 +39,7 @@ use crate::planner::settings::{StepDepth, WheelPositions};
 use crate::profile::measures::{radius_loss, rail_wear, wheel_measures};
 use crate::profile::{GeometryError, Profile};
 use crate::vehicle::setup::Rails;
-use crate::wear::update::{update_profile, Smoothing, UpdateScratch};
+use crate::wear::update::{sizing_load, update_profile, Smoothing, UpdateScratch};
 use crate::wear::{StepStrategy, WearLoad};
 
 /// What the steady-curving solves of a trajectory did (for the cache statistics).
@@ -123,30 +123,22 @@ fn next_step(
     Ok((step.is_finite() && step > 0.0).then_some((step, sizing)))
 }
 
-/// The loads that size the steps (and count towards the geometry's drift): as computed
-/// (`raw`), or smoothed as the update will remove them (`smoothed`). The smoothing is linear
-/// in the depth, so a step sized on the smoothed load removes exactly the depth limit at its
-/// deepest point.
+/// The loads that size the steps (and count towards the geometry's drift), by
+/// [`sizing_load`].
 fn sizing_loads(
     loads: &[WearLoad],
     profiles: &[Profile],
     settings: &StepSettings,
 ) -> Result<Vec<WearLoad>, String> {
-    match settings.step_depth {
-        StepDepth::Raw => Ok(loads.to_vec()),
-        StepDepth::Smoothed => loads
-            .iter()
-            .zip(profiles)
-            .map(|(load, profile)| {
-                let mut smoothed = load.clone();
-                settings
-                    .smoothing
-                    .apply(profile, &load.depth, &mut smoothed.depth)
-                    .map_err(|e| format!("smoothing a wear load: {e}"))?;
-                Ok(smoothed)
-            })
-            .collect(),
-    }
+    loads
+        .iter()
+        .zip(profiles)
+        .map(|(load, profile)| {
+            sizing_load(settings.step_depth, &settings.smoothing, profile, load)
+                .map(std::borrow::Cow::into_owned)
+                .map_err(|e| format!("smoothing a wear load: {e}"))
+        })
+        .collect()
 }
 
 /// Radius from which a cell whose steady curving finds no equilibrium is taken as unworn, m

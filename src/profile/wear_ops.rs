@@ -378,10 +378,15 @@ pub fn remove_and_reparameterise(
     // a larger one is refused.
     let trimmed = trim_swallowtails(points)?;
     if trimmed.len() == count {
-        return Profile::new(profile.kind(), trimmed);
+        // Nothing was cut, and `trim_swallowtails` has just found no crossing: the global
+        // check is done.
+        return Profile::new_locally_checked(profile.kind(), trimmed);
     }
     let resampled = Profile::new(profile.kind(), trimmed)?.resampled(count)?;
-    Profile::new(profile.kind(), resampled.points().to_vec())
+    match super::curve::find_self_intersection(resampled.points()) {
+        None => Ok(resampled),
+        Some((first, second)) => Err(GeometryError::SelfIntersection { first, second }),
+    }
 }
 
 /// Most segments a self-intersection of an updated profile may enclose to be cut off as a

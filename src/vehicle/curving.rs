@@ -15,10 +15,11 @@
 //!   scaled max-norm residual. Converged when it is below 1e-8 (≈ 4 mN on a 44 t vehicle).
 //! * A Newton stall is followed by Levenberg–Marquardt from the best iterate (damped
 //!   Gauss–Newton on the smooth merit ‖r‖²/W², with a fresh Jacobian): it still descends
-//!   where a kink of the contact forces leaves the Newton direction useless. Where the residual jumps — a discontinuity of the
-//!   tabulated contact forces in a wheelset's lateral shift, seen as a step of ≈ 0.4 % of
-//!   the weight within 2 µm in a scan of stalled solves — no method converges: the solve
-//!   reports its best residual and the caller decides (see `planner::quasi_static`).
+//!   where a kink of the contact forces leaves the Newton direction useless. Where the
+//!   residual jumps — a discontinuity of the tabulated contact forces in a wheelset's
+//!   lateral shift, seen as steps of up to 2.5 % of the weight within 2 µm in a scan of
+//!   stalled solves — no method converges: the solve reports its best residual and the
+//!   caller decides (see `planner::quasi_static`).
 //! * Trial points with a wheel past its steepest flange point are rejected in the line search,
 //!   so that the solution stays on the physical (rising) branch of the flange.
 //! * Newton starts in two stages: the bodies with the wheelsets held centred (stiff
@@ -355,6 +356,16 @@ fn settle(
     Ok(result.final_state.rows(0, n).into_owned())
 }
 
+/// Broyden's rank-one update of a Jacobian from a step taken, `dq`, and the change of the
+/// residual over it, `dr`: J ← J + (dr − J dq) dqᵀ / (dqᵀ dq).
+fn broyden_update(jacobian: &mut DMatrix<f64>, dq: &DVector<f64>, dr: &DVector<f64>) {
+    let denominator = dq.dot(dq);
+    if denominator > 0.0 {
+        let correction = (dr - &*jacobian * dq) / denominator;
+        *jacobian += correction * dq.transpose();
+    }
+}
+
 fn arc_element(case: &CurvingCase, length_m: f64) -> ElementSpec {
     ElementSpec::Arc {
         length_m,
@@ -534,14 +545,7 @@ impl<'a> Newton<'a> {
             };
             match self.line_search(&q, &step, norm, &mut trial_r) {
                 Some((trial, trial_norm)) => {
-                    // Broyden's update from the step actually taken.
-                    let dq = &trial - &q;
-                    let dr = &trial_r - &r;
-                    let denominator = dq.dot(&dq);
-                    if denominator > 0.0 {
-                        let correction = (dr - &jacobian * &dq) / denominator;
-                        jacobian += correction * dq.transpose();
-                    }
+                    broyden_update(&mut jacobian, &(&trial - &q), &(&trial_r - &r));
                     q = trial;
                     std::mem::swap(&mut r, &mut trial_r);
                     norm = trial_norm;
@@ -643,13 +647,7 @@ impl<'a> Newton<'a> {
             });
             match accepted {
                 Some(trial) => {
-                    let dq = &trial - &*q;
-                    let dr = &trial_r - &*r;
-                    let denominator = dq.dot(&dq);
-                    if denominator > 0.0 {
-                        let correction = (dr - &*jacobian * &dq) / denominator;
-                        *jacobian += correction * dq.transpose();
-                    }
+                    broyden_update(jacobian, &(&trial - &*q), &(&trial_r - &*r));
                     *q = trial;
                     std::mem::swap(r, &mut trial_r);
                     norm = self.norm(r);

@@ -15,7 +15,7 @@
 
 use super::load::WearLoad;
 use super::step::{StepDepth, StepStrategy};
-use super::update::{update_profile, Smoothing, UpdateScratch};
+use super::update::{sizing_load, update_profile, Smoothing, UpdateScratch};
 use crate::profile::{GeometryError, Profile};
 
 /// The loads of one wheel/rail pair: wheel depth per metre run, rail depth per axle passage.
@@ -212,17 +212,9 @@ fn step_until(
         if load.max_depth() <= 0.0 && matches!(settings.step, StepStrategy::Adaptive { .. }) {
             return Err(EvolutionError::NoWear);
         }
-        let amount = match settings.step_depth {
-            StepDepth::Raw => size(&settings.step, &load, total - done),
-            StepDepth::Smoothed => {
-                let mut smoothed = load.clone();
-                settings
-                    .smoothing
-                    .apply(current, &load.depth, &mut smoothed.depth)
-                    .map_err(|source| EvolutionError::Update { step, source })?;
-                size(&settings.step, &smoothed, total - done)
-            }
-        };
+        let sizing = sizing_load(settings.step_depth, &settings.smoothing, current, &load)
+            .map_err(|source| EvolutionError::Update { step, source })?;
+        let amount = size(&settings.step, &sizing, total - done);
         done += amount;
         let next = advance(
             current,

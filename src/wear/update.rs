@@ -12,9 +12,13 @@
 //!   keeps the worn area; where the fit dips below zero it is clipped and the positive part
 //!   rescaled to the same area.
 
+use std::borrow::Cow;
+
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
+use super::load::WearLoad;
+use super::step::StepDepth;
 use crate::profile::wear_ops::{
     check_depth, remove_and_reparameterise, smooth_depth, smooth_depth_gaussian, trapezoid_weights,
 };
@@ -150,6 +154,26 @@ fn clip_keeping_area(values: &mut [f64], reference: &[f64], w: &[f64]) {
     if now > 0.0 {
         let k = target / now;
         values.iter_mut().for_each(|v| *v *= k);
+    }
+}
+
+/// The load that sizes a step: the load as computed (`raw`), or smoothed as the update will
+/// remove it (`smoothed`). The smoothing is linear in the depth, so a step sized on the
+/// smoothed load removes exactly the depth limit at its deepest point. One rule for the
+/// planner's trajectories and the single-section evolution.
+pub fn sizing_load<'a>(
+    step_depth: StepDepth,
+    smoothing: &Smoothing,
+    profile: &Profile,
+    load: &'a WearLoad,
+) -> Result<Cow<'a, WearLoad>, GeometryError> {
+    match step_depth {
+        StepDepth::Raw => Ok(Cow::Borrowed(load)),
+        StepDepth::Smoothed => {
+            let mut smoothed = load.clone();
+            smoothing.apply(profile, &load.depth, &mut smoothed.depth)?;
+            Ok(Cow::Owned(smoothed))
+        }
     }
 }
 
