@@ -8,9 +8,9 @@ use std::path::PathBuf;
 use railwear::planner::aggregate::{Forecast, DAYS_PER_MONTH};
 use railwear::planner::partial::{read_partial, write_partial, PARTIAL_FILE_NAME};
 use railwear::planner::record::{
-    CacheStats, PlanLayout, PlanResult, ProfileGrid, RailInfo, RailMeasureRow, RailObservation,
-    SampleFailure, SampleOutcome, SampleOutput, SampleRecord, SampledInputs, TimeToLimitRow,
-    TurningRow, VehicleInfo, WheelClassInfo, WheelMeasureRow, WheelObservation,
+    CacheStats, ConvergedByStage, PlanLayout, PlanResult, ProfileGrid, RailInfo, RailMeasureRow,
+    RailObservation, SampleFailure, SampleOutcome, SampleOutput, SampleRecord, SampledInputs,
+    TimeToLimitRow, TurningRow, VehicleInfo, WheelClassInfo, WheelMeasureRow, WheelObservation,
 };
 use railwear::planner::{merge_results, MergeError, Shard};
 use railwear::profile::standard::{s1002, uic60, RailInclination, DEFAULT_SPACING_M};
@@ -813,7 +813,8 @@ fn one_and_two_threads_give_identical_bytes() {
 
 /// The summary states what the steady-curving solves did (issue 15: no stall accepted
 /// silently): every count of the cache statistics, and each stall count as a share of all
-/// solves (recounted here: 11 of 250 is 4.4 %, 7 of 250 is 2.8 %).
+/// solves (recounted here: 11 of 250 is 4.4 %, 7 of 250 is 2.8 %, the 230 converged 92.0 %,
+/// 200 warm 80.0 %, 1 settled 0.4 %).
 #[test]
 fn the_summary_counts_the_solves_by_outcome() {
     let mut result = whole();
@@ -824,12 +825,25 @@ fn the_summary_counts_the_solves_by_outcome() {
         reused_solves: 7,
         unworn_cells: 2,
         accepted_stalls: 11,
+        converged: ConvergedByStage {
+            warm: 200,
+            centred: 20,
+            yaw_held: 5,
+            continuation: 4,
+            settling: 1,
+        },
     };
     let files = forecast_files(&result, "solve-counts");
     let summary = text(&files, "summary.md");
     assert!(summary.contains("## Steady-curving solves"), "{summary}");
     assert!(summary.contains("- 250 solves in all;"), "{summary}");
     assert!(summary.contains("- 11 (4.4 %) stalled above"), "{summary}");
+    assert!(summary.contains("- 230 (92.0 %) converged"), "{summary}");
+    assert!(summary.contains("(warm start): 200 (80.0 %);"), "{summary}");
+    assert!(
+        summary.contains("run into the curve: 1 (0.4 %);"),
+        "{summary}"
+    );
     assert!(
         summary.contains("- 7 (2.8 %) stalled above that"),
         "{summary}"

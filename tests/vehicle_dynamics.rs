@@ -5,7 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
-use nalgebra::Vector2;
+use nalgebra::{DVector, Vector2};
 use railwear::contact::Side;
 use railwear::profile::standard::RailInclination;
 use railwear::profile::{Profile, ProfileKind};
@@ -14,7 +14,7 @@ use railwear::vehicle::curving::{steady_curving, CurvingCase};
 use railwear::vehicle::setup::{vehicle_contacts, Rails, TableCache};
 use railwear::vehicle::stability::{hunting_run, straight_track, HuntingTest};
 use railwear::vehicle::{
-    run, DynamicsSettings, RunOptions, TrackTable, VehicleContacts, VehicleModel,
+    run, DynamicsSettings, RunOptions, TrackTable, VehicleContacts, VehicleModel, VehicleSystem,
 };
 
 fn crate_path(rel: &str) -> PathBuf {
@@ -520,4 +520,110 @@ fn flexible_rails_carry_the_lateral_wheel_forces() {
         s.wheelsets[0].wheels[1].y_n / 1e3
     );
     assert!(outer < 0.0, "the outer (right) rail is pushed outwards");
+}
+
+/// Lateral force on a heavy lone S1002 wheelset (10 t: 49 kN per wheel) on new UIC60 1:40 at
+/// lateral shift `y` (m) and zero yaw, and the left wheel's vertical load, from one
+/// evaluation of the equations of motion (mass × lateral acceleration).
+struct ForceProbe {
+    model: VehicleModel,
+    contacts: VehicleContacts,
+    track: TrackTable,
+}
+
+impl ForceProbe {
+    fn new() -> Self {
+        let dir = temp_dir("continuity");
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = dir.join("heavy.toml");
+        std::fs::write(
+            &file,
+            r#"
+name = "heavy wheelset"
+[wheels]
+profile = "s1002"
+radius_mm = 460.0
+flange_back_mm = 1360.0
+[[body]]
+name = "ws"
+kind = "wheelset"
+axle = "solid"
+x_m = 0.0
+mass_kg = 10000.0
+ixx_kgm2 = 1120.0
+iyy_kgm2 = 112.0
+izz_kgm2 = 1120.0
+"#,
+        )
+        .unwrap();
+        let model = VehicleModel::load(&file).unwrap();
+        let contacts = vehicle_contacts(
+            &model,
+            &Rails::standard(),
+            Default::default(),
+            &mut TableCache::new(),
+        )
+        .unwrap();
+        Self {
+            model,
+            contacts,
+            track: straight(100.0),
+        }
+    }
+
+    fn forces(&self, y: f64) -> [f64; 2] {
+        let settings = DynamicsSettings::new(20.0, 0.3);
+        let mut system =
+            VehicleSystem::new(&self.model, &self.contacts, &self.track, settings, 50.0).unwrap();
+        let n = system.layout.positions;
+        let mut state = DVector::zeros(2 * n);
+        state[system.layout.body_start[0]] = y;
+        let mut rate = DVector::zeros(2 * n);
+        system.evaluate(0.0, &state, &mut rate).unwrap();
+        let wheels = &system.wheelsets()[0].wheels;
+        [wheels[0].force[1] + wheels[1].force[1], wheels[0].force[2]]
+    }
+}
+
+/// The contact forces are continuous in the wheelset's shift (what Newton's method on the
+/// steady-curving equilibrium needs): scanned in 1 µm steps over ±7 mm (tread, two-point and
+/// flange contact on both wheels), the largest change of each step is bisected down to
+/// ≈ 1 nm. A continuous force with a stiffness below 1e10 N/m — ten times the stiffest Hertz
+/// contact here, a flange at up to 100 kN with an approach of 0.15 mm, 1.5 N/δ ≈ 1e9 N/m —
+/// changes by less than 10 N over 1 nm; a change of the contact point set without a blend
+/// keeps its full size (kN) at any scale. Tolerance 20 N.
+#[test]
+fn contact_forces_are_continuous_in_the_shift() {
+    let probe = ForceProbe::new();
+    let step = 1e-6;
+    let ys: Vec<f64> = (-7000..=7000).map(|k| k as f64 * step).collect();
+    let forces: Vec<[f64; 2]> = ys.iter().map(|&y| probe.forces(y)).collect();
+    for component in 0..2 {
+        let mut changes: Vec<(f64, usize)> = forces
+            .windows(2)
+            .enumerate()
+            .map(|(i, w)| ((w[1][component] - w[0][component]).abs(), i))
+            .collect();
+        changes.sort_by(|a, b| b.0.total_cmp(&a.0));
+        for &(_, i) in changes.iter().take(20) {
+            let (mut a, mut b) = (ys[i], ys[i + 1]);
+            let (mut fa, mut fb) = (forces[i][component], forces[i + 1][component]);
+            for _ in 0..10 {
+                let m = 0.5 * (a + b);
+                let fm = probe.forces(m)[component];
+                if (fm - fa).abs() > (fb - fm).abs() {
+                    (b, fb) = (m, fm);
+                } else {
+                    (a, fa) = (m, fm);
+                }
+            }
+            assert!(
+                (fb - fa).abs() < 20.0,
+                "component {component}: {:.1} N over {:.2e} m at y = {:.6} mm",
+                fb - fa,
+                b - a,
+                a * 1e3
+            );
+        }
+    }
 }

@@ -29,8 +29,8 @@ use crate::planner::load_core::LoadCore;
 use crate::planner::prewarm::prewarm;
 use crate::planner::quasi_static::{models_at_payload_states, CurveCase, QuasiStaticCore};
 use crate::planner::record::{
-    CacheStats, PlanLayout, PlanResult, ProfileGrid, RailInfo, SampleRecord, VehicleInfo,
-    WheelClassInfo,
+    CacheStats, ConvergedByStage, PlanLayout, PlanResult, ProfileGrid, RailInfo, SampleRecord,
+    VehicleInfo, WheelClassInfo,
 };
 use crate::planner::sample::{
     draw_load_state, other_traffic_tracks, run_sample, SampleContext, Trajectories,
@@ -1037,12 +1037,14 @@ fn cache_stats(t: &Trajectories, scenario: &Scenario, records: &[SampleRecord]) 
     let mut per_state = vec![0u64; scenario.planner.load_states().len()];
     let mut worst_residual: f64 = 0.0;
     let (mut reused_solves, mut unworn_cells, mut accepted_stalls) = (0, 0, 0);
+    let mut converged = ConvergedByStage::default();
     for (f, c) in wheel_counts.chain(rail_counts) {
         per_state[f] += c.evaluations;
         worst_residual = worst_residual.max(c.worst_residual);
         reused_solves += c.reused;
         unworn_cells += c.dropped;
         accepted_stalls += c.accepted_stalls;
+        converged = converged.merged(&c.converged);
     }
     let computed: u64 = per_state.iter().sum();
     let requests: u64 = records
@@ -1056,6 +1058,7 @@ fn cache_stats(t: &Trajectories, scenario: &Scenario, records: &[SampleRecord]) 
         reused_solves,
         unworn_cells,
         accepted_stalls,
+        converged,
     }
 }
 

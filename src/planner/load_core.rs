@@ -9,6 +9,7 @@
 
 use crate::contact::ProfileId;
 use crate::planner::quasi_static::{CellLoads, CurveCase, QuasiStaticCore};
+use crate::planner::record::ConvergedByStage;
 use crate::planner::time_domain::TimeDomainCore;
 use crate::profile::Profile;
 use crate::vehicle::curving::WarmStart;
@@ -63,6 +64,14 @@ impl LoadCore<'_> {
         match self {
             LoadCore::QuasiStatic(core) => core.accepted_stalls,
             LoadCore::TimeDomain(_) => 0,
+        }
+    }
+
+    /// Converged solves so far, by stage (none for time-domain runs).
+    pub fn converged(&self) -> ConvergedByStage {
+        match self {
+            LoadCore::QuasiStatic(core) => core.converged,
+            LoadCore::TimeDomain(_) => ConvergedByStage::default(),
         }
     }
 

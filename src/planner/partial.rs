@@ -339,6 +339,7 @@ pub fn merge_results(parts: Vec<PlanResult>) -> Result<PlanResult, MergeError> {
             .cache
             .accepted_stalls
             .saturating_add(part.cache.accepted_stalls);
+        merged.cache.converged = merged.cache.converged.merged(&part.cache.converged);
         merged.wall_seconds += part.wall_seconds;
         merged.records.extend(part.records);
     }

@@ -17,9 +17,10 @@
 use crate::contact::Side;
 use crate::fleet::VehicleType;
 use crate::operation::LeadingEnd;
+use crate::planner::record::ConvergedByStage;
 use crate::profile::Profile;
 use crate::simulate::{wear_fastsim_options, LocalPatchModel, PatchWear};
-use crate::vehicle::curving::{steady_curving_within, CurvingCase, WarmStart, RESIDUAL_TOLERANCE};
+use crate::vehicle::curving::{steady_curving_within, CurvingCase, SolveOutcome, WarmStart};
 use crate::vehicle::setup::{vehicle_contacts, Rails, TableCache};
 use crate::vehicle::{DynamicsSettings, VehicleModel};
 use crate::wear::accumulate::{PlacedPatch, RunAccumulator};
@@ -230,6 +231,8 @@ pub struct QuasiStaticCore<'a> {
     /// Solves accepted above the strict tolerance ([`RESIDUAL_TOLERANCE`]) but below
     /// [`ACCEPTED_RESIDUAL`]: stalls whose best iterate was taken.
     pub accepted_stalls: u64,
+    /// Solves that converged, by stage.
+    pub converged: ConvergedByStage,
     patch: PatchWear,
 }
 
@@ -256,6 +259,7 @@ impl<'a> QuasiStaticCore<'a> {
             cache: TableCache::with_half_range(PLANNER_TABLE_HALF_RANGE_M),
             worst_residual: 0.0,
             accepted_stalls: 0,
+            converged: ConvergedByStage::default(),
             patch: PatchWear::new(),
         }
     }
@@ -313,8 +317,9 @@ impl<'a> QuasiStaticCore<'a> {
         )
         .map_err(|e| provider_err(&e))?;
         self.worst_residual = self.worst_residual.max(solution.residual);
-        if solution.residual >= RESIDUAL_TOLERANCE {
-            self.accepted_stalls += 1;
+        match solution.outcome {
+            SolveOutcome::Converged(stage) => self.converged.add(stage),
+            SolveOutcome::AcceptedStall => self.accepted_stalls += 1,
         }
         let wheel_grids: Vec<WearGrid> = wheels.iter().map(WearGrid::new).collect();
         let rail_grids = [
@@ -343,7 +348,7 @@ impl<'a> QuasiStaticCore<'a> {
                         s_rail: r.s_rail_m,
                         sign: side.sign(),
                         rolling_radius: r.rolling_radius_m,
-                        distance_step: 1.0,
+                        distance_step: r.share,
                     });
                 }
                 let (wheel, rail) = acc.finish().ok_or(EvolutionError::NoWear)?;

@@ -12,6 +12,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::profile::Profile;
+use crate::vehicle::curving::SolveStage;
 
 /// Points of the nominal profile where depths are recorded.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -305,6 +306,62 @@ pub struct CacheStats {
     /// accepted (below the planner's accepted residual).
     #[serde(default)]
     pub accepted_stalls: u64,
+    /// Solves that converged, by the stage that got there.
+    #[serde(default)]
+    pub converged: ConvergedByStage,
+}
+
+/// Converged steady-curving solves counted by the stage whose Newton iteration reached the
+/// tolerance ([`SolveStage`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct ConvergedByStage {
+    pub warm: u64,
+    pub centred: u64,
+    pub yaw_held: u64,
+    pub continuation: u64,
+    pub settling: u64,
+}
+
+impl ConvergedByStage {
+    pub fn add(&mut self, stage: SolveStage) {
+        let count = match stage {
+            SolveStage::Warm => &mut self.warm,
+            SolveStage::Centred => &mut self.centred,
+            SolveStage::YawHeld => &mut self.yaw_held,
+            SolveStage::Continuation => &mut self.continuation,
+            SolveStage::Settling => &mut self.settling,
+        };
+        *count += 1;
+    }
+
+    /// The sum of two tallies (saturating).
+    pub fn merged(&self, other: &Self) -> Self {
+        Self {
+            warm: self.warm.saturating_add(other.warm),
+            centred: self.centred.saturating_add(other.centred),
+            yaw_held: self.yaw_held.saturating_add(other.yaw_held),
+            continuation: self.continuation.saturating_add(other.continuation),
+            settling: self.settling.saturating_add(other.settling),
+        }
+    }
+
+    /// (what the stage started from, count), in the order the solve tries them.
+    pub fn entries(&self) -> [(&'static str, u64); 5] {
+        [
+            ("the previous state's equilibrium (warm start)", self.warm),
+            ("the centred vehicle", self.centred),
+            ("the centred vehicle, wheelset yaws first", self.yaw_held),
+            (
+                "a gentler curve (curvature continuation)",
+                self.continuation,
+            ),
+            ("a time-domain run into the curve", self.settling),
+        ]
+    }
+
+    pub fn total(&self) -> u64 {
+        self.entries().iter().map(|(_, n)| n).sum()
+    }
 }
 
 impl CacheStats {

@@ -234,7 +234,7 @@ impl<'a> TimeDomainCore<'a> {
                 s_rail: r.s_rail_m,
                 sign: side.sign(),
                 rolling_radius: r.rolling_radius_m,
-                distance_step: step,
+                distance_step: r.share * step,
             });
         }
         let mut out = CellLoads::zero(wheels, rails);

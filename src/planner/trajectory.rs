@@ -34,7 +34,7 @@
 use crate::contact::ProfileId;
 use crate::planner::load_core::LoadCore;
 use crate::planner::quasi_static::{CellLoads, CurveCase};
-use crate::planner::record::ProfileGrid;
+use crate::planner::record::{ConvergedByStage, ProfileGrid};
 use crate::planner::settings::{StepDepth, WheelPositions};
 use crate::profile::measures::{radius_loss, rail_wear, wheel_measures};
 use crate::profile::{GeometryError, Profile};
@@ -54,6 +54,8 @@ pub struct SolveCounts {
     pub worst_residual: f64,
     /// Solves accepted above the strict tolerance (their best iterate taken).
     pub accepted_stalls: u64,
+    /// Solves that converged, by stage.
+    pub converged: ConvergedByStage,
 }
 
 /// Maintenance measures of a wheel state, m.
@@ -511,6 +513,7 @@ impl<'a> WheelTrajectory<'a> {
             dropped: self.dropped,
             worst_residual: self.core.worst_residual(),
             accepted_stalls: self.core.accepted_stalls(),
+            converged: self.core.converged(),
         }
     }
 
@@ -864,6 +867,12 @@ impl<'a> RailTrajectory<'a> {
                 .map(|t| t.core.worst_residual())
                 .fold(0.0, f64::max),
             accepted_stalls: self.traffic.iter().map(|t| t.core.accepted_stalls()).sum(),
+            converged: self
+                .traffic
+                .iter()
+                .fold(ConvergedByStage::default(), |a, t| {
+                    a.merged(&t.core.converged())
+                }),
         }
     }
 

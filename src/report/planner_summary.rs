@@ -415,12 +415,23 @@ fn cache_section(s: &mut String, f: &Forecast) {
     };
     let _ = writeln!(
         s,
-        "- {} solves in all;\n- {} ({} %) stalled above the strict tolerance {:e} and took \
+        "- {} solves in all;\n- {} ({} %) converged below the strict tolerance {:e}, \
+         started from:",
+        c.computed,
+        c.converged.total(),
+        share(c.converged.total()),
+        crate::vehicle::curving::RESIDUAL_TOLERANCE,
+    );
+    for (start, count) in c.converged.entries() {
+        let _ = writeln!(s, "  - {start}: {count} ({} %);", share(count));
+    }
+    let _ = writeln!(
+        s,
+        "- {} ({} %) stalled above the strict tolerance {:e} and took \
          their best iterate (residual below {:e} of the vehicle weight);\n- {} ({} %) \
          stalled above that on a warm start and reused their cell's loads of the previous \
          state;\n- {} wide-curve cells (R ≥ {} m) found no equilibrium and were taken as \
          unworn;\n- largest equilibrium residual accepted: {} of the vehicle weight.\n",
-        c.computed,
         c.accepted_stalls,
         share(c.accepted_stalls),
         crate::vehicle::curving::RESIDUAL_TOLERANCE,

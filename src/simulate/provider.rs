@@ -222,7 +222,7 @@ impl<'a> DynamicsWearProvider<'a> {
                 s_rail: r.s_rail_m,
                 sign: side.sign(),
                 rolling_radius: r.rolling_radius_m,
-                distance_step: self.sample_step_m / wheelsets,
+                distance_step: r.share * self.sample_step_m / wheelsets,
             };
             if side == self.tracked {
                 tracked.add_patch(&placed);

@@ -15,13 +15,23 @@
 //!   scaled max-norm residual. Converged when it is below 1e-8 (≈ 4 mN on a 44 t vehicle).
 //! * A Newton stall is followed by Levenberg–Marquardt from the best iterate (damped
 //!   Gauss–Newton on the smooth merit ‖r‖²/W², with a fresh Jacobian): it still descends
-//!   where a kink of the contact forces leaves the Newton direction useless. Where the
-//!   residual jumps — a discontinuity of the tabulated contact forces in a wheelset's
-//!   lateral shift, seen as steps of up to 2.5 % of the weight within 2 µm in a scan of
-//!   stalled solves — no method converges: the solve reports its best residual and the
-//!   caller decides (see `planner::quasi_static`).
+//!   where a kink of the contact forces leaves the Newton direction useless.
+//! * The residual is continuous in the positions: across a contact jump of the tables the
+//!   forces of the two point sets are blended ([`super::wheel_rail::SideLookup`]), and each
+//!   wheel's load acts at the centre of its points' vertical forces
+//!   ([`super::wheel_forces::ContactSolver::prepare`]). (Before, the residual jumped by up
+//!   to 2.5 % of the weight within 2 µm at table nodes, and no method could converge there.)
+//!   The stalls that remain (about one solve in eight on the default forecast, residuals
+//!   1e-3–5e-3 of the weight, on the Sirio's independently rotating wheels approaching
+//!   two-point contact) are on a smooth residual whose norm has a local minimum that is not a
+//!   root; a cold restart, pseudo-transient continuation and moving the wheelset along its
+//!   unbalanced force were tried and did not reach the tolerance there.
+//! * Every solve that returns a state says how ([`SolveOutcome`]): converged in one of the
+//!   stages ([`SolveStage`]), or a stall whose best iterate the caller accepted.
 //! * Trial points with a wheel past its steepest flange point are rejected in the line search,
 //!   so that the solution stays on the physical (rising) branch of the flange.
+//! * A warm start (the equilibrium of a nearby state) that stalls above the caller's
+//!   acceptance is restarted cold, from the centred vehicle, before any other fallback.
 //! * Newton starts in two stages: the bodies with the wheelsets held centred (stiff
 //!   articulations of long vehicles and the chord offsets settle in a few iterations), then
 //!   everything; if the second fails, the wheelset yaws are solved with their lateral
@@ -79,6 +89,33 @@ const SETTLING_TRANSITION_M: f64 = 100.0;
 /// on every bundled curve).
 const CONTINUATION_HALVINGS: usize = 3;
 
+/// The stage of the steady-curving solve whose Newton iteration reached the tolerance.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SolveStage {
+    /// From the equilibrium of a nearby state ([`WarmStart`]).
+    Warm,
+    /// From the centred vehicle: bodies first with the wheelsets held, then everything.
+    Centred,
+    /// From the centred vehicle with the wheelset yaws solved before their lateral positions.
+    YawHeld,
+    /// From the equilibrium of the curve of half (a quarter, an eighth of) the curvature.
+    Continuation,
+    /// From the end of a time-domain run into the curve.
+    Settling,
+}
+
+/// How a steady-curving solve ended, when it returned a state.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SolveOutcome {
+    /// The residual fell below [`RESIDUAL_TOLERANCE`] in that stage.
+    Converged(SolveStage),
+    /// Every stage stalled above the tolerance and the best iterate, below the caller's
+    /// acceptance residual, was taken (its residual is the solution's `residual`).
+    AcceptedStall,
+}
+
 /// A circular curve at a speed.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CurvingCase {
@@ -105,6 +142,8 @@ pub struct PatchSummary {
     pub fx_n: f64,
     pub fy_n: f64,
     pub tgamma_n: f64,
+    /// Share of the running time (1, or a point set's weight across a contact jump).
+    pub share: f64,
 }
 
 /// One wheel in the curving output.
@@ -143,6 +182,8 @@ pub struct CurvingSolution {
     pub iterations: usize,
     #[serde(skip)]
     pub residual: f64,
+    /// How the solve ended.
+    pub outcome: SolveOutcome,
     /// Newton's (Broyden-updated) Jacobian at the solution: with `positions`, a warm start
     /// for a nearby state ([`WarmStart`]).
     #[serde(skip)]
@@ -237,46 +278,61 @@ pub fn steady_curving_within(
     let (track, station) = arc_track(model, case, 0.0)?;
     let mut solver = Newton::new(model, contacts, &track, settings.clone(), station)?;
     let n = solver.system.layout.positions;
-    let first = match start {
+    let warm = start.filter(|w| w.positions.len() == n);
+    let first = match warm {
         // A warm start (the equilibrium of a nearby state): the full solve directly.
-        Some(warm) if warm.positions.len() == n => {
+        Some(warm) => {
             solver.initial_jacobian = warm.jacobian.clone().filter(|j| j.nrows() == n);
-            solver.solve(warm.positions.clone())
+            solver
+                .solve(warm.positions.clone())
+                .map(|q| (q, SolveStage::Warm))
         }
-        _ => solver.solve_staged(DVector::zeros(n)),
+        None => solver.solve_staged(DVector::zeros(n)),
     };
+    let close = |solver: &Newton| solver.best.as_ref().is_some_and(|(b, _)| *b < accept);
     let strict = match first {
-        Ok(q) => Ok(q),
-        // A stalled Newton close enough: accept it without the (costly) settling run.
-        Err(e) if solver.best.as_ref().is_some_and(|(b, _)| *b < accept) => Err(e),
-        // A warm start that stalls without settling: the caller has a fallback (the
-        // planner reuses the cell's previous loads); a continuation from the centred vehicle
-        // would cost several staged solves.
-        Err(e) if start.is_some() && !allow_settling => Err(e),
+        Ok(found) => Ok(found),
+        // A stalled Newton close enough: accept it without the (costly) fallbacks.
+        Err(e) if close(&solver) => Err(e),
+        // A warm start that stalls farther out: a cold restart from the centred vehicle
+        // (which keeps the best iterate seen so far).
+        Err(_) if warm.is_some() => {
+            let best = solver.best.take();
+            let cold = solver.solve_staged(DVector::zeros(n));
+            solver.keep_better(best);
+            cold
+        }
+        Err(e) => Err(e),
+    };
+    let strict = match strict {
+        Ok(found) => Ok(found),
+        Err(e) if close(&solver) => Err(e),
+        Err(e) if warm.is_some() && !allow_settling => Err(e),
         Err(e) => {
             let halvings = CONTINUATION_HALVINGS;
             match continuation_start(model, contacts, case, &settings, halvings)
                 .map(|q| solver.solve(q))
             {
-                Some(Ok(q)) => Ok(q),
+                Some(Ok(q)) => Ok((q, SolveStage::Continuation)),
                 _ if !allow_settling => Err(e),
                 _ => {
                     let settled = settle(model, contacts, case, &settings)?;
-                    solver.solve(settled)
+                    solver.solve(settled).map(|q| (q, SolveStage::Settling))
                 }
             }
         }
     };
-    let (q, norm) = match strict {
-        Ok(q) => (q, solver.residual_norm),
+    let (q, norm, outcome) = match strict {
+        Ok((q, stage)) => (q, solver.residual_norm, SolveOutcome::Converged(stage)),
         Err(e) => match solver.best.take() {
-            Some((norm, q)) if norm < accept => (q, norm),
+            Some((norm, q)) if norm < accept => (q, norm, SolveOutcome::AcceptedStall),
             _ => return Err(e),
         },
     };
     let mut solution = solver.solution(case, q)?;
     solution.jacobian = solver.last_jacobian.take();
     solution.residual = norm;
+    solution.outcome = outcome;
     Ok(solution)
 }
 
@@ -304,7 +360,7 @@ fn continuation_start(
     let (track, station) = arc_track(model, &gentler, 0.0).ok()?;
     let mut solver = Newton::new(model, contacts, &track, settings.clone(), station).ok()?;
     let n = solver.system.layout.positions;
-    if let Ok(q) = solver.solve_staged(DVector::zeros(n)) {
+    if let Ok((q, _)) = solver.solve_staged(DVector::zeros(n)) {
         return Some(q);
     }
     let start = continuation_start(model, contacts, &gentler, settings, halvings - 1)?;
@@ -467,16 +523,27 @@ impl<'a> Newton<'a> {
     /// middle stage is the fallback, not the rule: where both paths converge they can reach
     /// different equilibria of a wheel at a tread contact jump, and the direct path is the
     /// one that follows the wheelsets out from the centre.
-    fn solve_staged(&mut self, q: DVector<f64>) -> Result<DVector<f64>, DynamicsError> {
+    fn solve_staged(
+        &mut self,
+        q: DVector<f64>,
+    ) -> Result<(DVector<f64>, SolveStage), DynamicsError> {
         let bodies = self.solve_with_wheelsets_held(q, false);
-        let direct = self.solve(bodies.clone());
-        if direct.is_ok() {
-            return direct;
+        if let Ok(q) = self.solve(bodies.clone()) {
+            return Ok((q, SolveStage::Centred));
         }
         let best_full = self.best.take();
         let yawed = self.solve_with_wheelsets_held(bodies, true);
-        self.best = best_full;
-        self.solve(yawed)
+        self.keep_better(best_full);
+        self.solve(yawed).map(|q| (q, SolveStage::YawHeld))
+    }
+
+    /// Keeps `other` as the best iterate if it is better than the current one.
+    fn keep_better(&mut self, other: Option<(f64, DVector<f64>)>) {
+        if let Some((norm, q)) = other {
+            if self.best.as_ref().is_none_or(|(b, _)| norm < *b) {
+                self.best = Some((norm, q));
+            }
+        }
     }
 
     /// Solves with every wheelset's lateral position (and, unless `free_yaw`, its yaw) and
@@ -825,6 +892,7 @@ impl<'a> Newton<'a> {
             positions: q,
             iterations: self.iterations,
             residual: self.residual_norm,
+            outcome: SolveOutcome::Converged(SolveStage::Centred),
             body_centripetal_n: body_centripetal,
             wheel_lateral_n: wheel_lateral,
             jacobian: None,
@@ -860,6 +928,7 @@ fn wheelset_output(st: &WheelsetState, outward: f64) -> WheelsetCurving {
                         fx_n: p.forces.fx,
                         fy_n: p.forces.fy,
                         tgamma_n: p.forces.friction_power_per_speed,
+                        share: p.share,
                     })
                     .collect(),
             }

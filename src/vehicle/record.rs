@@ -66,6 +66,10 @@ pub struct ContactRecord {
     pub creepage: Creepage,
     pub forces: TangentialForces,
     pub friction: f64,
+    /// Share of the running time the patch stands for (−): 1, or across a contact jump its
+    /// point set's weight in the blend ([`crate::vehicle::wheel_rail::SideLookup`]); wear
+    /// scales with it.
+    pub share: f64,
 }
 
 /// Diagnostics of a wheelset from the evaluation results.
@@ -131,6 +135,7 @@ pub fn contact_records(
                 creepage: p.creepage,
                 forces: p.forces,
                 friction: state.input.friction[k],
+                share: p.share,
             });
             index += 1;
         }
@@ -138,7 +143,8 @@ pub fn contact_records(
 }
 
 /// The contact history in the replay schema (one header line; `wheelset`, `fx_n`, `fy_n`
-/// and `tgamma_n` are extra columns the replay ignores). Rows of one sample share
+/// and `tgamma_n` are extra columns the replay ignores; `share` is the patch's share of the
+/// running time). Rows of one sample share
 /// `distance_m`: the vehicle's reference station, so all wheels of a sample stand for the
 /// same track length.
 pub fn history_csv(records: &[ContactRecord], comment: &str) -> String {
@@ -147,7 +153,7 @@ pub fn history_csv(records: &[ContactRecord], comment: &str) -> String {
         let _ = writeln!(s, "# {line}");
     }
     s.push_str(
-        "distance_m,speed_mps,wheelset,side,patch,y_wheel_mm,y_rail_mm,contact_angle_rad,rolling_radius_mm,a_mm,b_mm,normal_force_n,creep_long,creep_lat,spin_per_m,fx_n,fy_n,tgamma_n\n",
+        "distance_m,speed_mps,wheelset,side,patch,y_wheel_mm,y_rail_mm,contact_angle_rad,rolling_radius_mm,a_mm,b_mm,normal_force_n,creep_long,creep_lat,spin_per_m,fx_n,fy_n,tgamma_n,share\n",
     );
     for r in records {
         let side = r
@@ -155,7 +161,7 @@ pub fn history_csv(records: &[ContactRecord], comment: &str) -> String {
             .map_or("?", |s| if s == Side::Left { "left" } else { "right" });
         let _ = writeln!(
             s,
-            "{:.4},{:.6},{},{side},{},{:.5},{:.5},{:.6},{:.5},{:.5},{:.5},{:.3},{:.6e},{:.6e},{:.6e},{:.3},{:.3},{:.4}",
+            "{:.4},{:.6},{},{side},{},{:.5},{:.5},{:.6},{:.5},{:.5},{:.5},{:.3},{:.6e},{:.6e},{:.6e},{:.3},{:.3},{:.4},{:.6}",
             r.distance_m,
             r.speed_mps,
             r.wheelset,
@@ -173,6 +179,7 @@ pub fn history_csv(records: &[ContactRecord], comment: &str) -> String {
             r.forces.fx,
             r.forces.fy,
             r.forces.friction_power_per_speed,
+            r.share,
         );
     }
     s

@@ -48,7 +48,7 @@ use super::statics::GRAVITY_MPS2;
 use super::suspension::{attachments, element_effect, BodyFrame, BodyLoad};
 use super::track_frame::{IrregularityRamp, TrackTable};
 use super::wheel_forces::{ContactSolver, WheelResult, WheelsetInput};
-use super::wheel_rail::{RollState, WheelRailTable};
+use super::wheel_rail::{RollState, SideLookup, SidePoints, WheelRailTable};
 use crate::contact::{ContactError, Material, Side, TangentialModel};
 
 /// Wheel loads below this fraction of the static load count as wheel lift (−): 5 %, i.e.
@@ -206,6 +206,8 @@ struct Scratch {
     wheelsets: Vec<WheelsetState>,
     rail_force: Vec<[f64; 2]>,
     solver: ContactSolver,
+    /// One evaluation of a blend across a contact jump ([`SideLookup`]).
+    blend_buffer: [WheelResult; 2],
 }
 
 /// A vehicle on a tabulated section at a speed: evaluates the state derivative.
@@ -262,6 +264,7 @@ impl<'a> VehicleSystem<'a> {
             wheelsets: vec![WheelsetState::default(); n_ws],
             rail_force: vec![[0.0; 2]; n_ws],
             solver: ContactSolver::new(settings.tangential, settings.material),
+            blend_buffer: Default::default(),
         };
         Ok(Self {
             model,
@@ -445,16 +448,90 @@ impl<'a> VehicleSystem<'a> {
         Ok(())
     }
 
+    /// The wheel–rail forces of wheelset `w`: one evaluation of its contact, or across a
+    /// contact jump on either wheel the blend of the evaluations of the nodes' point sets
+    /// (bilinear when both wheels are in a jump interval; [`SideLookup`]).
     fn wheelset_contact(&mut self, s_ref: f64, w: usize) -> Result<(), DynamicsError> {
+        let table = &self.contacts.tables[w];
+        let input = self.scratch.wheelsets[w].input;
+        let lookup = |side: Side| {
+            table
+                .lookup(side, input.shift[side.index()])
+                .map_err(|e| contact_error(self.model, s_ref, w, e))
+        };
+        let (left, right) = (lookup(Side::Left)?, lookup(Side::Right)?);
+        if left.weight_second == 0.0 && right.weight_second == 0.0 {
+            let mut wheels = self.scratch.wheelsets[w].wheels;
+            let q = self.contact_of_sets(s_ref, w, [&left.sets[0], &right.sets[0]], &mut wheels)?;
+            self.scratch.wheelsets[w].wheels = wheels;
+            self.scratch.wheelsets[w].input.vertical_load = q;
+        } else {
+            self.blended_contact(s_ref, w, &left, &right)?;
+        }
+        let ws: &Wheelset = &self.model.wheelsets[w];
+        let sc = &mut self.scratch;
+        let wheels = &sc.wheelsets[w].wheels;
+        let l = &mut sc.loads[ws.body];
+        l.lateral += wheels[0].force[1] + wheels[1].force[1];
+        l.yaw += wheels[0].yaw_moment + wheels[1].yaw_moment;
+        sc.rail_force[w] = [-wheels[0].force[1], -wheels[1].force[1]];
+        Ok(())
+    }
+
+    /// The weighted sum of the contact evaluations of every pair of point sets of the two
+    /// wheels, into the wheelset's state.
+    fn blended_contact(
+        &mut self,
+        s_ref: f64,
+        w: usize,
+        left: &SideLookup,
+        right: &SideLookup,
+    ) -> Result<(), DynamicsError> {
+        let weights = [left, right].map(|l| [1.0 - l.weight_second, l.weight_second]);
+        let dominant = [left, right].map(|l| usize::from(l.weight_second > 0.5));
+        let mut merged = self.scratch.wheelsets[w].wheels;
+        merged.iter_mut().for_each(WheelResult::clear);
+        let mut load = [0.0; 2];
+        let mut wheels = self.scratch.blend_buffer;
+        for a in 0..2 {
+            for b in 0..2 {
+                let weight = weights[0][a] * weights[1][b];
+                if weight == 0.0 {
+                    continue;
+                }
+                let q =
+                    self.contact_of_sets(s_ref, w, [&left.sets[a], &right.sets[b]], &mut wheels)?;
+                let is_dominant = [a, b] == dominant;
+                for k in 0..2 {
+                    merged[k].add_weighted(&wheels[k], weight, is_dominant);
+                    load[k] += weight * q[k];
+                }
+            }
+        }
+        self.scratch.blend_buffer = wheels;
+        self.scratch.wheelsets[w].wheels = merged;
+        self.scratch.wheelsets[w].input.vertical_load = load;
+        Ok(())
+    }
+
+    /// The contact of wheelset `w` with the given point sets [left, right]: the wheel loads
+    /// from the vertical and roll balance with the touching points' lateral positions, then
+    /// the normal and tangential forces, into `wheels`; returns the wheel loads Q (N).
+    fn contact_of_sets(
+        &mut self,
+        s_ref: f64,
+        w: usize,
+        points: [&SidePoints; 2],
+        wheels: &mut [WheelResult; 2],
+    ) -> Result<[f64; 2], DynamicsError> {
         let ws: &Wheelset = &self.model.wheelsets[w];
         let body = &self.model.bodies[ws.body];
         let frame = self.scratch.frames[ws.body];
-        let table = &self.contacts.tables[w];
         let sc = &mut self.scratch;
         let mut input = sc.wheelsets[w].input;
         let offsets = sc
             .solver
-            .prepare(table, &input, &mut sc.wheelsets[w].wheels)
+            .prepare(points, &input, self.static_wheel_load[w], wheels)
             .map_err(|e| contact_error(self.model, s_ref, w, e))?;
         let weight = body.mass_kg * GRAVITY_MPS2;
         let lateral_apparent = body.mass_kg * apparent_lateral(&frame, self.settings.speed_mps);
@@ -477,16 +554,10 @@ impl<'a> VehicleSystem<'a> {
             }
         }
         input.vertical_load = q;
-        sc.wheelsets[w].input = input;
         sc.solver
-            .resolve(&input, &mut sc.wheelsets[w].wheels)
+            .resolve(&input, wheels)
             .map_err(|e| contact_error(self.model, s_ref, w, e))?;
-        let wheels = &sc.wheelsets[w].wheels;
-        let l = &mut sc.loads[ws.body];
-        l.lateral += wheels[0].force[1] + wheels[1].force[1];
-        l.yaw += wheels[0].yaw_moment + wheels[1].yaw_moment;
-        sc.rail_force[w] = [-wheels[0].force[1], -wheels[1].force[1]];
-        Ok(())
+        Ok(q)
     }
 
     fn accelerations(&mut self, state: &DVector<f64>, out: &mut DVector<f64>) {

@@ -37,7 +37,7 @@
 use nalgebra::Vector3;
 
 use super::spec::AxleKind;
-use super::wheel_rail::{PointData, RollState, SidePoints, WheelRailTable, MAX_TABLE_POINTS};
+use super::wheel_rail::{PointData, RollState, SidePoints, MAX_TABLE_POINTS};
 use crate::contact::polach::polach_unchecked;
 use crate::contact::{
     creepages_at, kalker_linear, shen_hedrick_elkins, solve_tangential, ContactError,
@@ -56,6 +56,9 @@ const SPIN_TOLERANCE: f64 = 1e-8;
 const EFFICIENCY_PASSES: usize = 2;
 /// Passes of the joint spin / vertical-efficiency iteration.
 const MAX_PASSES: usize = 60;
+/// Most patches of a wheel's result: a blend across contact jumps on both wheels of a
+/// wheelset combines four point sets ([`super::wheel_rail::SideLookup`]).
+pub const MAX_WHEEL_PATCHES: usize = 4 * MAX_TABLE_POINTS;
 
 /// What the contact needs of a wheelset's motion and loads.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -92,13 +95,16 @@ pub struct Patch {
     pub forces: TangentialForces,
     /// Force on the wheel, track frame (X, Y, Z), N.
     pub force: [f64; 3],
+    /// Share of the running time the patch stands for: 1, or across a contact jump the
+    /// weight of its point set in the blend ([`super::wheel_rail::SideLookup`]).
+    pub share: f64,
 }
 
 /// One wheel's contact result.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WheelResult {
     pub count: usize,
-    pub patches: [Patch; MAX_TABLE_POINTS],
+    pub patches: [Patch; MAX_WHEEL_PATCHES],
     /// Index of the touching (primary) point.
     pub primary: usize,
     pub spin_rate: f64,
@@ -110,9 +116,53 @@ pub struct WheelResult {
     pub tgamma: f64,
 }
 
+impl Default for WheelResult {
+    fn default() -> Self {
+        Self {
+            count: 0,
+            patches: [Patch::default(); MAX_WHEEL_PATCHES],
+            primary: 0,
+            spin_rate: 0.0,
+            force: [0.0; 3],
+            yaw_moment: 0.0,
+            tgamma: 0.0,
+        }
+    }
+}
+
 impl WheelResult {
     pub fn patches(&self) -> &[Patch] {
         &self.patches[..self.count]
+    }
+
+    /// Empties the result for [`Self::add_weighted`].
+    pub fn clear(&mut self) {
+        *self = Self {
+            patches: self.patches,
+            ..Default::default()
+        };
+    }
+
+    /// Adds `weight` × `other` (forces, moments, spin) and `other`'s patches with their
+    /// shares scaled by `weight`: a blend of point sets across a contact jump. The primary
+    /// point is the dominant set's (the first added with the largest weight).
+    pub fn add_weighted(&mut self, other: &WheelResult, weight: f64, dominant: bool) {
+        for (total, f) in self.force.iter_mut().zip(other.force) {
+            *total += weight * f;
+        }
+        self.yaw_moment += weight * other.yaw_moment;
+        self.tgamma += weight * other.tgamma;
+        self.spin_rate += weight * other.spin_rate;
+        if dominant {
+            self.primary = self.count + other.primary;
+        }
+        for p in other.patches() {
+            self.patches[self.count] = Patch {
+                share: p.share * weight,
+                ..*p
+            };
+            self.count += 1;
+        }
     }
 }
 
@@ -195,30 +245,28 @@ impl ContactSolver {
         &self.model
     }
 
-    /// Contact forces of both wheels: [`Self::prepare`] then [`Self::resolve`].
-    pub fn solve(
-        &mut self,
-        table: &WheelRailTable,
-        input: &WheelsetInput,
-        out: &mut [WheelResult; 2],
-    ) -> Result<(), ContactError> {
-        self.prepare(table, input, out)?;
-        self.resolve(input, out)
-    }
-
-    /// Looks the contact points up and computes their creepage coefficients; returns the
-    /// lateral positions of the touching points relative to the wheelset centre [left,
-    /// right] (m), which the wheel-load balance needs before the loads are known.
+    /// Takes the contact points of both wheels [left, right] and computes their creepage
+    /// coefficients; returns where each wheel's load acts laterally relative to the wheelset
+    /// centre [left, right] (m), which the wheel-load balance needs before the loads are
+    /// known: the centre of the points' vertical forces when the wheel carries
+    /// `reference_load` (N) shared by the elastic approach. With one loaded point that is its
+    /// position; where two points both touch, the centre moves continuously from one to the
+    /// other as their separations change (the touching point's position alone would jump by
+    /// the tread–flange distance, ≈ 35 mm, when the two separations cross).
     pub fn prepare(
         &mut self,
-        table: &WheelRailTable,
+        points: [&SidePoints; 2],
         input: &WheelsetInput,
+        reference_load: f64,
         out: &mut [WheelResult; 2],
     ) -> Result<[f64; 2], ContactError> {
         for side in Side::BOTH {
-            self.prepare_side(table, input, side, &mut out[side.index()])?;
+            self.prepare_side(points[side.index()], input, side, &mut out[side.index()])?;
         }
-        Ok([0, 1].map(|k| out[k].patches[out[k].primary].point.offset_y))
+        Ok([0, 1].map(|k| {
+            share_load(&mut out[k], &self.work[k], reference_load);
+            load_centre(&out[k], &self.work[k])
+        }))
     }
 
     /// Normal and tangential forces for the prepared points under `input.vertical_load`.
@@ -325,13 +373,12 @@ impl ContactSolver {
     /// Points and creepage coefficients of one wheel.
     fn prepare_side(
         &mut self,
-        table: &WheelRailTable,
+        points: &SidePoints,
         input: &WheelsetInput,
         side: Side,
         out: &mut WheelResult,
     ) -> Result<(), ContactError> {
         let k = side.index();
-        let points: SidePoints = table.side(side, input.shift[k])?;
         out.count = points.count;
         out.primary = points.primary();
         let sigma = side.sign();
@@ -371,6 +418,7 @@ impl ContactSolver {
             out.patches[i] = Patch {
                 point: *p,
                 lead,
+                share: 1.0,
                 ..Default::default()
             };
         }
@@ -602,6 +650,21 @@ fn share_load(wheel: &mut WheelResult, work: &[Work; MAX_TABLE_POINTS], load: f6
             p.a = 0.0;
             p.b = 0.0;
         }
+    }
+}
+
+/// Lateral centre of a wheel's vertical point forces Nᵢ eᵢ (m, from the wheelset centre).
+fn load_centre(wheel: &WheelResult, work: &[Work; MAX_TABLE_POINTS]) -> f64 {
+    let (mut moment, mut total) = (0.0, 0.0);
+    for (p, w) in wheel.patches().iter().zip(work) {
+        let vertical = p.normal_force * w.efficiency;
+        moment += vertical * p.point.offset_y;
+        total += vertical;
+    }
+    if total > 0.0 {
+        moment / total
+    } else {
+        wheel.patches[wheel.primary].point.offset_y
     }
 }
 

@@ -14,8 +14,9 @@
 //!   are taken at the mean of the two shifts.
 //! * **Interpolation** follows the contact table's rule: points are interpolated field by
 //!   field between two nodes when the point sets match (same count, each within
-//!   [`crate::contact::table::JUMP_DISTANCE_M`] on the wheel); across a contact jump the nearer
-//!   node's points are used.
+//!   [`crate::contact::table::JUMP_DISTANCE_M`] on the wheel); across a contact jump the
+//!   forces of the two nodes' point sets are blended linearly in the shift ([`SideLookup`]),
+//!   so that the contact forces are continuous in the shift.
 //! * **Conformal points** (lateral relative curvature below [`MIN_LATERAL_CURVATURE_PER_M`],
 //!   where Hertz has no solution, e.g. on worn profiles) get that curvature: the Hertz patch of
 //!   a 1 m relative lateral radius is ≈ 20 mm wide at 50 kN, the width of the conformal
@@ -117,6 +118,43 @@ impl SidePoints {
     }
 }
 
+/// The contact points of one wheel at a shift, as the forces use them. Between two nodes
+/// whose point sets match, one set interpolated field by field (`weight_second` 0). Across a
+/// contact jump (a point appears, vanishes or moves on the wheel between the nodes) the rigid
+/// search has no continuous answer, so the wheel's forces are those of the two nodes' point
+/// sets, each evaluated at the actual state, blended linearly in the shift:
+/// F = (1 − t) F(set of node i) + t F(set of node i+1). The forces are then continuous in
+/// the shift (they equal each node's at the node, where the neighbouring smooth interval
+/// ends), as Newton's method on the steady-curving equilibrium needs; interpolating the points
+/// themselves cannot be, because points appear and vanish with finite separations. Over the
+/// interval (one table step, 0.1 mm, of the order of the elastic approach that blends a
+/// two-point contact physically) the load passes from one configuration to the other; the
+/// patches of both are kept with their weight as a share of the running time, so the wear of
+/// a blended state is the weighted sum of the two configurations' wear.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SideLookup {
+    pub sets: [SidePoints; 2],
+    /// Weight of `sets[1]`, in [0, 1): the position within the node interval.
+    pub weight_second: f64,
+}
+
+impl SideLookup {
+    fn single(points: SidePoints) -> Self {
+        Self {
+            sets: [points, points],
+            weight_second: 0.0,
+        }
+    }
+
+    /// The point sets with a positive weight, and their weights.
+    pub fn weighted(&self) -> impl Iterator<Item = (&SidePoints, f64)> {
+        let t = self.weight_second;
+        [(&self.sets[0], 1.0 - t), (&self.sets[1], t)]
+            .into_iter()
+            .filter(|(_, w)| *w > 0.0)
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Node {
     roll: f64,
@@ -155,8 +193,6 @@ pub struct WheelRailTable {
     smooth: Vec<[bool; 2]>,
     climb: [ClimbOnset; 2],
     material: Material,
-    /// The search's largest separation of a listed point (m).
-    max_separation: f64,
 }
 
 impl WheelRailTable {
@@ -223,7 +259,6 @@ impl WheelRailTable {
             smooth,
             climb,
             material,
-            max_separation: geometry.options().max_separation_m,
         })
     }
 
@@ -278,8 +313,10 @@ impl WheelRailTable {
         Ok((i, u - i as f64))
     }
 
-    /// The contact points of one wheel at its shift relative to its rail.
-    pub fn side(&self, side: Side, shift: f64) -> Result<SidePoints, ContactError> {
+    /// The contact points of one wheel at its shift relative to its rail: interpolated
+    /// between two nodes whose point sets match; across a contact jump, the two nodes' point
+    /// sets with their weights ([`SideLookup`]).
+    pub fn lookup(&self, side: Side, shift: f64) -> Result<SideLookup, ContactError> {
         let (i, t) = self.locate(shift)?;
         let k = side.index();
         let (a, b) = (&self.nodes[i].sides[k], &self.nodes[i + 1].sides[k]);
@@ -288,9 +325,19 @@ impl WheelRailTable {
             for (p, q) in out.points[..a.count].iter_mut().zip(&b.points[..b.count]) {
                 *p = interpolate(p, q, t);
             }
-            return Ok(out);
+            return Ok(SideLookup::single(out));
         }
-        Ok(blend_across_jump(a, b, t, self.step, self.max_separation))
+        Ok(SideLookup {
+            sets: [*a, *b],
+            weight_second: t,
+        })
+    }
+
+    /// The points of the set that dominates at `shift` (the interpolated points, or across
+    /// a contact jump the nearer node's): for inspection; the forces use [`Self::lookup`].
+    pub fn side(&self, side: Side, shift: f64) -> Result<SidePoints, ContactError> {
+        let lookup = self.lookup(side, shift)?;
+        Ok(lookup.sets[usize::from(lookup.weight_second > 0.5)])
     }
 
     /// Roll and centre height at the mean shift, with their slopes.
@@ -363,71 +410,6 @@ fn point_data(
         regularised,
         continued: false,
     })
-}
-
-/// Points of two nodes whose point sets differ (a point appears, disappears or jumps on the
-/// wheel, e.g. from the flange root to the flange face): points found at both nodes within
-/// the jump distance are interpolated; a point present at one node only keeps its data and
-/// its separation grows across the interval, away from that node, at the rate the gap
-/// between two points of one wheel changes with the shift, |tan γ₁ − tan γ₂| (γ₂ the touching
-/// point's angle at the other node), capped at the search's largest separation. Near the
-/// middle of the interval both points then carry load — the two-point contact the rigid
-/// search resolves to a jump — and the normal load moves from one to the other over the
-/// shift in which the elastic approach covers their separation, as it does physically,
-/// instead of jumping. The three least separated points are kept.
-fn blend_across_jump(
-    a: &SidePoints,
-    b: &SidePoints,
-    t: f64,
-    step: f64,
-    max_separation: f64,
-) -> SidePoints {
-    let mut candidates: [PointData; 2 * MAX_TABLE_POINTS] = Default::default();
-    let mut count = 0;
-    let mut used = [false; MAX_TABLE_POINTS];
-    let angle_a = a.points[a.primary()].contact_angle;
-    let angle_b = b.points[b.primary()].contact_angle;
-    let growth = |p: &PointData, other: f64, fraction: f64| {
-        (step * fraction * (p.contact_angle.tan() - other.tan()).abs()).min(max_separation)
-    };
-    for p in a.points() {
-        let partner = b
-            .points()
-            .iter()
-            .enumerate()
-            .find(|(j, q)| !used[*j] && (p.wheel_y - q.wheel_y).abs() < JUMP_DISTANCE_M);
-        candidates[count] = match partner {
-            Some((j, q)) => {
-                used[j] = true;
-                interpolate(p, q, t)
-            }
-            None => PointData {
-                separation: p.separation + growth(p, angle_b, t),
-                ..*p
-            },
-        };
-        count += 1;
-    }
-    for (j, q) in b.points().iter().enumerate() {
-        if !used[j] {
-            candidates[count] = PointData {
-                separation: q.separation + growth(q, angle_a, 1.0 - t),
-                ..*q
-            };
-            count += 1;
-        }
-    }
-    let list = &mut candidates[..count];
-    list.sort_by(|p, q| p.separation.total_cmp(&q.separation));
-    let kept = count.min(MAX_TABLE_POINTS);
-    // Back to field-side-to-flange order (the contact module's ordering).
-    list[..kept].sort_by(|p, q| p.wheel_y.total_cmp(&q.wheel_y).reverse());
-    let mut out = SidePoints {
-        count: kept,
-        ..Default::default()
-    };
-    out.points[..kept].copy_from_slice(&list[..kept]);
-    out
 }
 
 /// Continues, node by node, every contact point that the rigid search stops listing at the

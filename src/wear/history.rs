@@ -18,6 +18,7 @@
 //! | `normal_force_n` | N | normal force, > 0 |
 //! | `creep_long`, `creep_lat` | — | longitudinal and lateral creepage |
 //! | `spin_per_m` | 1/m | spin creepage |
+//! | `share` (optional) | — | share of the running time the patch stands for, in (0, 1]; 1 when absent (railwear's own runs write < 1 for the two point sets blended across a contact jump) |
 //!
 //! These are the columns `railwear contact scan` writes, plus the run's distance, speed and
 //! creepages. Each sample stands for the track length half-way to its neighbours (the first
@@ -67,6 +68,8 @@ pub struct HistoryRow {
     pub b: f64,
     pub normal_force: f64,
     pub creepage: Creepage,
+    /// Share of the running time (−), in (0, 1].
+    pub share: f64,
 }
 
 /// A contact history with the track length each row stands for.
@@ -158,9 +161,17 @@ pub fn parse_history(path: &Path, text: &str) -> Result<ContactHistory, HistoryE
             })
         }
     };
+    let share = find("share");
     let mut rows = Vec::new();
     for (i, line) in lines {
-        rows.push(parse_row(path, i + 1, line, &columns, &index, speed)?);
+        rows.push(parse_row(
+            path,
+            i + 1,
+            line,
+            &columns,
+            &index,
+            (speed, share),
+        )?);
     }
     finish_history(path, rows)
 }
@@ -171,7 +182,7 @@ fn parse_row(
     text: &str,
     columns: &[&str],
     index: &[usize],
-    speed: (usize, f64),
+    (speed, share): ((usize, f64), Option<usize>),
 ) -> Result<HistoryRow, HistoryError> {
     let fields: Vec<&str> = text.split(',').map(str::trim).collect();
     if fields.len() != columns.len() {
@@ -217,6 +228,11 @@ fn parse_row(
         Ok(v) if v.is_finite() && v > 0.0 => v * speed.1,
         _ => return Err(bad(speed.0, "speed must be a positive finite number")),
     };
+    let share = match share.map(|col| (col, fields[col].parse::<f64>())) {
+        None => 1.0,
+        Some((_, Ok(v))) if v > 0.0 && v <= 1.0 => v,
+        Some((col, _)) => return Err(bad(col, "share must be a number in (0, 1]")),
+    };
     Ok(HistoryRow {
         line,
         distance: number(0)?,
@@ -235,6 +251,7 @@ fn parse_row(
             lateral: number(11)?,
             spin: number(12)?,
         },
+        share,
     })
 }
 
@@ -477,7 +494,7 @@ impl WearLoadProvider for HistoryReplay<'_> {
                 s_rail,
                 sign: row.side.sign(),
                 rolling_radius: row.rolling_radius,
-                distance_step: history.distance_steps[k] / sides as f64,
+                distance_step: row.share * history.distance_steps[k] / sides as f64,
             };
             acc.add_patch(&placed);
         }
