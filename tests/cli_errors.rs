@@ -40,3 +40,24 @@ fn a_nested_error_names_its_cause_once() {
         "{err}"
     );
 }
+
+/// `run --step-check` compares two whole runs: with `--shard` it is refused before any work,
+/// with exit code 1, and the output folder is not created.
+#[test]
+fn a_step_check_of_a_shard_is_refused() {
+    let scenario =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/planner_exact/scenario.toml");
+    let dir = std::env::temp_dir().join(format!("railwear-cli-step-check-{}", std::process::id()));
+    let out = Command::new(env!("CARGO_BIN_EXE_railwear"))
+        .arg("run")
+        .arg(&scenario)
+        .args(["--step-check", "--shard", "1/2", "--quiet", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("--step-check"), "{err}");
+    assert!(err.contains("--shard"), "{err}");
+    assert!(!dir.exists(), "nothing is written for a refused run");
+}

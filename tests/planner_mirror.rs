@@ -17,39 +17,6 @@ use std::collections::BTreeMap;
 use railwear::planner::engine::{plan, PlanOptions};
 use railwear::planner::record::{PlanResult, SampleOutcome};
 use railwear::planner::Shard;
-use railwear::scenario::Scenario;
-
-/// The ring's scenario in a folder of its own, with the middle arc's radius `middle_m`.
-fn ring(name: &str, middle_m: f64) -> Scenario {
-    let repo = common::repo();
-    let source = repo.join("tests/data/planner_exact");
-    let dir = common::temp_dir(name);
-    let root = format!("{}/", repo.display());
-    for file in ["scenario.toml", "fleet.toml", "network.toml"] {
-        let text = std::fs::read_to_string(source.join(file))
-            .unwrap()
-            .replace("../../../", &root);
-        let text = if file == "network.toml" {
-            mirror_middle_arc(&text, middle_m)
-        } else {
-            text
-        };
-        std::fs::write(dir.join(file), text).unwrap();
-    }
-    Scenario::load(&dir.join("scenario.toml")).unwrap()
-}
-
-/// The network text with section BC's arc radius replaced.
-fn mirror_middle_arc(text: &str, radius_m: f64) -> String {
-    let at = text.find("id = \"BC\"").expect("the ring has a section BC");
-    let key = "radius_m = 300.0";
-    let offset = text[at..].find(key).expect("BC has an arc of 300 m") + at;
-    format!(
-        "{}radius_m = {radius_m:?}{}",
-        &text[..offset],
-        &text[offset + key.len()..]
-    )
-}
 
 /// Sd of every wheel at every snapshot, by (vehicle, class, snapshot).
 fn flange_thickness(result: &PlanResult) -> BTreeMap<(usize, usize, usize), f64> {
@@ -73,8 +40,10 @@ fn mirroring_the_middle_arc_leaves_the_forecast_within_two_percent_of_the_sd_los
         max_minutes: None,
         progress: false,
     };
-    let left = flange_thickness(&plan(&ring("mirror-left", 300.0), &options).unwrap());
-    let right = flange_thickness(&plan(&ring("mirror-right", -300.0), &options).unwrap());
+    let left =
+        flange_thickness(&plan(&common::ring_scenario("mirror-left", 300.0), &options).unwrap());
+    let right =
+        flange_thickness(&plan(&common::ring_scenario("mirror-right", -300.0), &options).unwrap());
     assert_eq!(left.len(), right.len());
     let new = left.values().cloned().fold(f64::NEG_INFINITY, f64::max);
     let loss = left.values().map(|sd| new - sd).fold(0.0, f64::max);

@@ -12,10 +12,12 @@ use railwear::planner::record::{
     RailObservation, SampleFailure, SampleOutcome, SampleOutput, SampleRecord, SampledInputs,
     TimeToLimitRow, TurningRow, VehicleInfo, WheelClassInfo, WheelMeasureRow, WheelObservation,
 };
+use railwear::planner::step_check::{MeasurePair, StepCheck};
 use railwear::planner::{merge_results, MergeError, Shard};
 use railwear::profile::standard::{s1002, uic60, RailInclination, DEFAULT_SPACING_M};
 use railwear::report::output::OutputDir;
 use railwear::report::planner_report::write_forecast;
+use railwear::report::planner_summary::summary_markdown;
 
 const SAMPLES: u32 = 20;
 const FAILED: u32 = 7;
@@ -851,6 +853,52 @@ fn the_summary_counts_the_solves_by_outcome() {
     assert!(summary.contains("- 2 wide-curve cells"), "{summary}");
     assert!(
         summary.contains("3.2e-3 of the vehicle weight"),
+        "{summary}"
+    );
+}
+
+/// The summary's numerical-error section (issue 15): without a step check it says how to get
+/// one; with one it lists each measure's coarse and fine value, the estimate 2 |coarse − fine|
+/// and its ratio to the sample sd (recounted here: Sd 29.47 against 29.66 mm is 0.380 mm,
+/// 0.40 of a 0.94 mm sd; a worn area of 72.6 against 85.0 mm² is 24.8 mm²).
+#[test]
+fn the_summary_states_the_numerical_error_of_a_step_check() {
+    let result = whole();
+    let plain = text(&forecast_files(&result, "no-step-check"), "summary.md");
+    assert!(
+        plain.contains("## Numerical error of the wear steps"),
+        "{plain}"
+    );
+    assert!(
+        plain.contains("Not estimated: `railwear run --step-check`"),
+        "{plain}"
+    );
+    let check = StepCheck {
+        measures: vec![
+            MeasurePair {
+                what: "Sd mean of tram/axle1/a".into(),
+                coarse: 29.47e-3,
+                fine: 29.66e-3,
+                sample_sd: 0.94e-3,
+            },
+            MeasurePair {
+                what: "median worn area of T12/up/left".into(),
+                coarse: 72.6e-6,
+                fine: 85.0e-6,
+                sample_sd: 20.0e-6,
+            },
+        ],
+    };
+    let forecast = Forecast::fold(&result).unwrap();
+    let summary = summary_markdown(&result, &forecast, &[], Some(&check));
+    assert!(
+        summary.contains(
+            "| Sd mean of tram/axle1/a | 29.470 mm | 29.660 mm | 0.380 mm | 0.940 mm | 0.40 |"
+        ),
+        "{summary}"
+    );
+    assert!(
+        summary.contains("| median worn area of T12/up/left | 72.6 mm² | 85.0 mm² | 24.8 mm² |"),
         "{summary}"
     );
 }

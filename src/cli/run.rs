@@ -10,9 +10,11 @@ use clap::Args;
 use super::CliError;
 use crate::planner::engine::{plan, PlanOptions};
 use crate::planner::record::PlanResult;
+use crate::planner::step_check::{halved, StepCheck};
+use crate::planner::Forecast;
 use crate::planner::{read_and_merge, write_partial, Shard};
 use crate::report::output::OutputDir;
-use crate::report::planner_report::write_forecast;
+use crate::report::planner_report::{write_folded, write_forecast, ReportError};
 use crate::scenario::Scenario;
 
 /// The bundled default scenario and its report folder.
@@ -60,6 +62,12 @@ pub struct RunArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// Estimate the numerical error of the wear steps: run the scenario a second time with
+    /// every step halved (same seed and samples; about 2–3 times the cost again) and state in
+    /// summary.md how far the worst wheel position's Sd and the most worn rail's side wear
+    /// and worn area move, beside their sample spread. Not with --shard or --max-minutes.
+    #[arg(long)]
+    pub step_check: bool,
 }
 
 fn default_out(scenario: &Path, given: bool) -> PathBuf {
@@ -94,6 +102,12 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
     if a.threads == Some(0) {
         return Err(anyhow!("--threads must be at least 1").into());
     }
+    if a.step_check && (a.shard.is_some() || a.max_minutes.is_some()) {
+        return Err(anyhow!(
+            "--step-check compares two whole runs: it cannot be combined with --shard or --max-minutes"
+        )
+        .into());
+    }
     let target = a
         .out
         .clone()
@@ -109,7 +123,11 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
         progress: !a.quiet,
     };
     let result = plan(&scenario, &options)?;
-    write_result(&out, &result, options.shard.count > 1)?;
+    if a.step_check {
+        write_checked(&out, &scenario, &options, &result)?;
+    } else {
+        write_result(&out, &result, options.shard.count > 1)?;
+    }
     let done = out.commit()?;
     eprintln!(
         "wrote {} ({} samples run, {} failed, {} not run; {:.1} s, wear-load cache hit rate {:.1} %)",
@@ -120,6 +138,24 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
         result.wall_seconds,
         100.0 * result.cache.hit_rate()
     );
+    Ok(())
+}
+
+/// The forecast of `result` with the numerical-error section of a second run at half steps.
+fn write_checked(
+    out: &OutputDir,
+    scenario: &Scenario,
+    options: &PlanOptions,
+    result: &PlanResult,
+) -> Result<(), CliError> {
+    let mut fine_scenario = scenario.clone();
+    fine_scenario.planner.step = halved(&scenario.planner.step);
+    eprintln!("step check: the same forecast with every wear step halved");
+    let fine = plan(&fine_scenario, options)?;
+    let coarse_forecast = Forecast::fold(result).map_err(ReportError::from)?;
+    let fine_forecast = Forecast::fold(&fine).map_err(ReportError::from)?;
+    let check = StepCheck::compare(&coarse_forecast, &fine_forecast);
+    write_folded(out, result, &coarse_forecast, Some(&check))?;
     Ok(())
 }
 

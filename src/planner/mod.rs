@@ -15,6 +15,7 @@
 //! | shard files and merge | [`partial`] |
 //! | folding records into manifolds and distributions | [`aggregate`] |
 //! | the reprofiling-interval study | [`study`] |
+//! | the numerical error from a coarse/fine pair of runs | [`step_check`] |
 //! | wear check of the virtual track against the full network | [`virtual_check`] |
 //! | per-sample random streams, shards | [`seeds`], [`shard`] |
 
@@ -30,6 +31,7 @@ pub mod sample;
 pub mod seeds;
 pub mod settings;
 pub mod shard;
+pub mod step_check;
 pub mod study;
 pub mod time_domain;
 pub mod trajectory;

@@ -15,6 +15,7 @@ use super::plot::PlotError;
 use super::tables::{write_tables, TableError};
 use crate::planner::aggregate::{FoldError, Forecast};
 use crate::planner::record::PlanResult;
+use crate::planner::step_check::StepCheck;
 
 /// Name of the summary page.
 pub const SUMMARY_FILE: &str = "summary.md";
@@ -36,15 +37,26 @@ pub enum ReportError {
 /// in the order the summary lists them (tables, plots, the summary last).
 pub fn write_forecast(dir: &OutputDir, result: &PlanResult) -> Result<Vec<String>, ReportError> {
     let forecast = Forecast::fold(result)?;
-    let tables = forecast_tables(result, &forecast)?;
+    write_folded(dir, result, &forecast, None)
+}
+
+/// As [`write_forecast`] for a result already folded, with the coarse/fine comparison of a
+/// step check for the summary.
+pub fn write_folded(
+    dir: &OutputDir,
+    result: &PlanResult,
+    forecast: &Forecast,
+    check: Option<&StepCheck>,
+) -> Result<Vec<String>, ReportError> {
+    let tables = forecast_tables(result, forecast)?;
     write_tables(dir, &tables, &[])?;
     let mut files: Vec<String> = tables
         .iter()
         .flat_map(|t| [format!("{}.parquet", t.name), format!("{}.csv", t.name)])
         .collect();
-    files.extend(write_forecast_plots(&dir.file(""), &forecast)?);
+    files.extend(write_forecast_plots(&dir.file(""), forecast)?);
     files.push(SUMMARY_FILE.to_string());
-    let text = summary_markdown(result, &forecast, &files);
+    let text = summary_markdown(result, forecast, &files, check);
     dir.write(SUMMARY_FILE, text.as_bytes())?;
     Ok(files)
 }

@@ -22,6 +22,7 @@ use std::fmt::Write as _;
 use crate::fleet::reprofiling::en15313_limits;
 use crate::planner::aggregate::{binomial_fraction, Forecast, Spread};
 use crate::planner::record::PlanResult;
+use crate::planner::step_check::StepCheck;
 use crate::profile::MM;
 
 /// Most failures and not-run samples listed by index before the rest is only counted.
@@ -53,8 +54,14 @@ fn cell(text: &str) -> String {
     text.replace('|', "\\|").replace(['\n', '\r'], " ")
 }
 
-/// The summary text; `files` are the names of every file of the folder.
-pub fn summary_markdown(result: &PlanResult, f: &Forecast, files: &[String]) -> String {
+/// The summary text; `files` are the names of every file of the folder; `check` the
+/// coarse/fine comparison of a run with `--step-check`.
+pub fn summary_markdown(
+    result: &PlanResult,
+    f: &Forecast,
+    files: &[String],
+    check: Option<&StepCheck>,
+) -> String {
     let mut s = String::new();
     header(&mut s, f);
     samples_section(&mut s, result, f);
@@ -64,6 +71,7 @@ pub fn summary_markdown(result: &PlanResult, f: &Forecast, files: &[String]) -> 
     rails_section(&mut s, f);
     workshop_section(&mut s, f);
     cache_section(&mut s, f);
+    numerical_error_section(&mut s, check);
     files_section(&mut s, files);
     s
 }
@@ -442,6 +450,61 @@ fn cache_section(s: &mut String, f: &Forecast) {
         crate::planner::trajectory::UNWORN_IF_UNSOLVED_RADIUS_M,
         sci(c.worst_residual),
     );
+}
+
+/// Issue 15: the numerical error beside the sample spread, from a coarse/fine pair.
+fn numerical_error_section(s: &mut String, check: Option<&StepCheck>) {
+    let _ = writeln!(
+        s,
+        "## Numerical error of the wear steps
+"
+    );
+    let Some(check) = check else {
+        let _ = writeln!(
+            s,
+            "Not estimated: `railwear run --step-check` runs the scenario again with every \
+             wear step halved and states here how far the measures move.\n"
+        );
+        return;
+    };
+    let _ = writeln!(
+        s,
+        "The scenario was run again with every wear step halved (same seed and samples). \
+         A step applies its start state's loads for the whole step (an error of at least first \
+         order in the step), so the reported value's numerical error is estimated as \
+         2 × |coarse − fine|: exact at first order, conservative above it.\n"
+    );
+    let _ = writeln!(
+        s,
+        "| measure at the horizon | reported (coarse) | half steps (fine) | estimated \
+         numerical error | sample sd | error / sample sd |"
+    );
+    let _ = writeln!(s, "|---|---:|---:|---:|---:|---:|");
+    for m in &check.measures {
+        let (scale, unit, digits) = if m.what.contains("area") {
+            (1e-6, "mm²", 1)
+        } else {
+            (MM, "mm", 3)
+        };
+        let v = |x: f64| {
+            if x.is_finite() {
+                format!("{} {unit}", num(x / scale, digits))
+            } else {
+                "–".to_string()
+            }
+        };
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} |",
+            cell(&m.what),
+            v(m.coarse),
+            v(m.fine),
+            v(m.coarse_error()),
+            v(m.sample_sd),
+            num(m.coarse_error() / m.sample_sd, 2)
+        );
+    }
+    let _ = writeln!(s);
 }
 
 /// A small positive number in scientific notation with two significant digits.

@@ -259,3 +259,36 @@ pub fn gaussian_bumps(profile: &railwear::profile::Profile, spec: &[(f64, f64, f
         })
         .collect()
 }
+
+/// The planner's reproduction ring (tests/data/planner_exact) in a folder of its own, with
+/// the middle arc's radius `middle_m` (300 m as bundled; −300 m mirrors it).
+pub fn ring_scenario(name: &str, middle_m: f64) -> railwear::scenario::Scenario {
+    let repo = repo();
+    let source = repo.join("tests/data/planner_exact");
+    let dir = temp_dir(name);
+    let root = format!("{}/", repo.display());
+    for file in ["scenario.toml", "fleet.toml", "network.toml"] {
+        let text = std::fs::read_to_string(source.join(file))
+            .unwrap()
+            .replace("../../../", &root);
+        let text = if file == "network.toml" {
+            mirror_middle_arc(&text, middle_m)
+        } else {
+            text
+        };
+        std::fs::write(dir.join(file), text).unwrap();
+    }
+    railwear::scenario::Scenario::load(&dir.join("scenario.toml")).unwrap()
+}
+
+/// The network text with section BC's arc radius replaced.
+fn mirror_middle_arc(text: &str, radius_m: f64) -> String {
+    let at = text.find("id = \"BC\"").expect("the ring has a section BC");
+    let key = "radius_m = 300.0";
+    let offset = text[at..].find(key).expect("BC has an arc of 300 m") + at;
+    format!(
+        "{}radius_m = {radius_m:?}{}",
+        &text[..offset],
+        &text[offset + key.len()..]
+    )
+}

@@ -1,0 +1,151 @@
+//! The numerical error of a forecast from a coarse/fine pair (issue 15): the same scenario,
+//! seed and samples run again with every wear step halved, and the measures that matter
+//! compared at the horizon — the worst wheel position's mean flange thickness Sd, and the
+//! most worn rail's median side wear and median worn area.
+//!
+//! * **Order.** A wear step applies the loads of its start state for the whole step (an
+//!   explicit Euler step of the profile evolution), so the step error is at least of first
+//!   order in the step size, e(h) ≈ C h^p with p ≥ 1, and the coarse run's error — the
+//!   forecast reported — is e(h) = |coarse − fine|·2^p/(2^p − 1) ≤ 2 |coarse − fine|: the
+//!   estimate reported is 2 |coarse − fine|, Richardson's with p = 1, exact at first order and
+//!   conservative above it. Measured on the reproduction ring (`tests/planner_step_check.rs`)
+//!   the observed order is ≈ 6 between 0.1, 0.05 and 0.025 mm steps (the coarse step's
+//!   error vanishes below a threshold rather than in proportion), so there the estimate is
+//!   twice the actual error. A measured figure, not a bound: where p < 1 (not the Euler
+//!   error) it would underestimate.
+//! * **Halving.** Adaptive steps halve their depth thresholds and their caps (so that the
+//!   step halves wherever either limits it); constant steps halve both sizes.
+//! * The worst position and the most worn rail are those of the coarse run; the same class
+//!   and rail are read in the fine run.
+//!
+//! Units: m and m² inside, as everywhere.
+
+use crate::planner::aggregate::Forecast;
+use crate::wear::StepStrategy;
+
+/// The step strategy with every step halved (see the module docs).
+pub fn halved(step: &StepStrategy) -> StepStrategy {
+    match *step {
+        StepStrategy::Constant {
+            wheel_km,
+            rail_axle_passages,
+        } => StepStrategy::Constant {
+            wheel_km: 0.5 * wheel_km,
+            rail_axle_passages: 0.5 * rail_axle_passages,
+        },
+        StepStrategy::Adaptive {
+            wheel_depth_mm,
+            rail_depth_mm,
+            max_wheel_km,
+            max_rail_axle_passages,
+        } => StepStrategy::Adaptive {
+            wheel_depth_mm: 0.5 * wheel_depth_mm,
+            rail_depth_mm: 0.5 * rail_depth_mm,
+            max_wheel_km: 0.5 * max_wheel_km,
+            max_rail_axle_passages: 0.5 * max_rail_axle_passages,
+        },
+    }
+}
+
+/// One measure in the coarse and the fine run, with the coarse run's sample spread.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeasurePair {
+    /// What is compared, e.g. "Sd mean of sirio/axle5/a".
+    pub what: String,
+    pub coarse: f64,
+    pub fine: f64,
+    /// The coarse run's spread across samples (standard deviation), same unit.
+    pub sample_sd: f64,
+}
+
+impl MeasurePair {
+    /// Estimated numerical error of the coarse (reported) value: 2 |coarse − fine| for a
+    /// first-order step error.
+    pub fn coarse_error(&self) -> f64 {
+        2.0 * (self.coarse - self.fine).abs()
+    }
+}
+
+/// The coarse/fine comparison of a forecast.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StepCheck {
+    /// Sd (m) of the worst wheel position, median side wear (m) and median worn area (m²)
+    /// of the most worn rail.
+    pub measures: Vec<MeasurePair>,
+}
+
+impl StepCheck {
+    /// Compares the coarse forecast with the fine one (same layout).
+    pub fn compare(coarse: &Forecast, fine: &Forecast) -> StepCheck {
+        let mut measures = Vec::new();
+        if let Some(pair) = worst_wheel_pair(coarse, fine) {
+            measures.push(pair);
+        }
+        measures.extend(most_worn_rail_pairs(coarse, fine));
+        StepCheck { measures }
+    }
+}
+
+fn last_snapshot(f: &Forecast) -> Option<usize> {
+    f.layout.snapshot_days.len().checked_sub(1)
+}
+
+/// The class with the lowest mean Sd at the horizon in the coarse run.
+fn worst_wheel_pair(coarse: &Forecast, fine: &Forecast) -> Option<MeasurePair> {
+    let last = last_snapshot(coarse)?;
+    let (class, sd) = coarse
+        .wheel_measures
+        .iter()
+        .enumerate()
+        .filter_map(|(c, m)| Some((c, m.get(last)?.sd)))
+        .filter(|(_, sd)| sd.mean.is_finite())
+        .min_by(|a, b| a.1.mean.total_cmp(&b.1.mean).then(a.0.cmp(&b.0)))?;
+    let fine_sd = fine.wheel_measures.get(class)?.get(last)?.sd;
+    Some(MeasurePair {
+        what: format!(
+            "Sd mean of {}",
+            coarse.layout.wheel_classes.get(class)?.label
+        ),
+        coarse: sd.mean,
+        fine: fine_sd.mean,
+        sample_sd: sd.sd,
+    })
+}
+
+/// The rail with the largest median side wear at the horizon in the coarse run: its median
+/// side wear and median worn area.
+fn most_worn_rail_pairs(coarse: &Forecast, fine: &Forecast) -> Vec<MeasurePair> {
+    let Some(last) = last_snapshot(coarse) else {
+        return Vec::new();
+    };
+    let worst = coarse
+        .rail_measures
+        .iter()
+        .enumerate()
+        .filter_map(|(r, m)| Some((r, *m.get(last)?)))
+        .filter(|(_, m)| m.side.p50.is_finite())
+        .max_by(|a, b| a.1.side.p50.total_cmp(&b.1.side.p50).then(b.0.cmp(&a.0)));
+    let Some((rail, m)) = worst else {
+        return Vec::new();
+    };
+    let (Some(label), Some(f)) = (
+        coarse.layout.rails.get(rail).map(|r| r.label.clone()),
+        fine.rail_measures.get(rail).and_then(|m| m.get(last)),
+    ) else {
+        return Vec::new();
+    };
+    vec![
+        MeasurePair {
+            what: format!("median side wear of {label}"),
+            coarse: m.side.p50,
+            fine: f.side.p50,
+            sample_sd: m.side.sd,
+        },
+        MeasurePair {
+            what: format!("median worn area of {label}"),
+            coarse: m.worn_area.p50,
+            fine: f.worn_area.p50,
+            sample_sd: m.worn_area.sd,
+        },
+    ]
+}
