@@ -21,4 +21,7 @@ pub mod provider;
 
 pub use case::{CaseError, CaseSpec, RunMode};
 pub use driver::{prepare, wear_fastsim_options, PreparedCase, SimulateError, SimulationResult};
-pub use provider::{DynamicsWearProvider, FrictionState, LocalPatchModel, PatchWear, ProviderCall};
+pub use provider::{
+    DynamicsWearProvider, FrictionState, LocalPatchModel, PatchWear, PressureDiagnostics,
+    ProviderCall, HIGH_PRESSURE_FACTOR,
+};

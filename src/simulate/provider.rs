@@ -27,7 +27,8 @@ use crate::vehicle::{run, DynamicsSettings, RunOptions, TrackTable, VehicleModel
 use crate::wear::accumulate::{PlacedPatch, RunAccumulator};
 use crate::wear::law::WearLaw;
 use crate::wear::patch::{
-    global_strip_wear, local_lateral_load, local_strip_wear, GlobalPatch, LateralLoad, StripWear,
+    global_strip_wear, local_lateral_load, local_strip_wear, seizure_volume, GlobalPatch,
+    LateralLoad, StripWear,
 };
 use crate::wear::{EvolutionError, PairLoads, WearGrid, WearLoad, WearLoadProvider};
 
@@ -51,7 +52,56 @@ pub struct ProviderCall {
     pub dynamics_runs: usize,
     pub contact_records: usize,
     pub seconds: f64,
+    /// The patches' numerical-feedback diagnostics of this call (issue 15).
+    pub pressure: PressureDiagnostics,
 }
+
+/// Over the patches of one wear-load evaluation: the share of the worn volume that comes
+/// from the Archard map's seizure region, and how many patches have a peak Hertz pressure
+/// p0 = 1.5 N/(π a b) above 1.5 × the seizure pressure 0.8 H (H of the Archard law, else the
+/// default 2.8 GPa). New S1002 on a new 60E1 gauge corner gives p0 ≈ 2.3–2.4 GPa, just above
+/// 0.8 H; patches far above it are ridges of the profile that the contact cannot resolve.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PressureDiagnostics {
+    /// Worn volume of all patches and its seizure part: each patch's volume per passage
+    /// weighted by the running distance it stands for (m⁴; only the ratio is reported).
+    pub volume: f64,
+    pub seizure_volume: f64,
+    pub patches: usize,
+    pub high_pressure_patches: usize,
+}
+
+impl PressureDiagnostics {
+    /// Seizure share of the worn volume (NaN without wear).
+    pub fn seizure_share(&self) -> f64 {
+        if self.volume > 0.0 {
+            self.seizure_volume / self.volume
+        } else {
+            f64::NAN
+        }
+    }
+
+    fn add_patch(&mut self, patch: &PatchWear, r: &ContactRecord, law: &WearLaw, weight: f64) {
+        let seizure_pressure = match law {
+            WearLaw::Archard(p) => p.seizure_pressure_fraction * p.hardness_pa,
+            _ => {
+                let p = crate::wear::law::ArchardParams::default();
+                p.seizure_pressure_fraction * p.hardness_pa
+            }
+        };
+        let p0 = 1.5 * r.normal_force_n / (std::f64::consts::PI * r.a_m * r.b_m);
+        self.patches += 1;
+        if p0 > HIGH_PRESSURE_FACTOR * seizure_pressure {
+            self.high_pressure_patches += 1;
+        }
+        self.volume += weight * patch.volume;
+        self.seizure_volume += weight * patch.seizure_volume;
+    }
+}
+
+/// Factor on the seizure pressure above which a patch counts as a high-pressure patch
+/// (issue 15: 1.5 × 0.8 H).
+pub const HIGH_PRESSURE_FACTOR: f64 = 1.5;
 
 /// The dynamics-driven [`WearLoadProvider`].
 #[derive(Debug)]
@@ -75,6 +125,8 @@ pub struct DynamicsWearProvider<'a> {
     /// many minutes; `railwear simulate` shows a spinner).
     pub progress: Option<indicatif::ProgressBar>,
     patch: PatchWear,
+    /// The diagnostics of the call under way.
+    pressure: PressureDiagnostics,
 }
 
 /// Strip depths of contact-history patches under a law (scratch buffers reused, so the hot
@@ -86,6 +138,10 @@ pub struct PatchWear {
     lateral: Vec<LateralLoad>,
     /// The strips of the last patch.
     pub strips: Vec<StripWear>,
+    /// Worn volume per passage of the last patch under a local law, and its part from the
+    /// Archard map's seizure region (m³; 0 under global laws).
+    pub volume: f64,
+    pub seizure_volume: f64,
 }
 
 impl PatchWear {
@@ -116,8 +172,10 @@ impl PatchWear {
             LocalPatchModel::Fastrip(o) => fastrip(&problem, o, &mut self.local),
         }
         .map_err(|e| EvolutionError::Provider(format!("patch at {:.2} m: {e}", r.distance_m)))?;
+        (self.volume, self.seizure_volume) = (0.0, 0.0);
         if law.is_local() {
             local_strip_wear(law, &self.local, r.speed_mps, &mut self.strips);
+            (self.volume, self.seizure_volume) = seizure_volume(law, &self.local, r.speed_mps);
         } else {
             local_lateral_load(&self.local, &mut self.lateral);
             let global = GlobalPatch {
@@ -160,6 +218,7 @@ impl<'a> DynamicsWearProvider<'a> {
             log: Vec::new(),
             progress: None,
             patch: PatchWear::new(),
+            pressure: PressureDiagnostics::default(),
         }
     }
 
@@ -216,6 +275,8 @@ impl<'a> DynamicsWearProvider<'a> {
             let Some(side) = r.side else { continue };
             self.patch
                 .compute(&self.law, &self.local_model, self.settings.material, r)?;
+            let weight = r.share * self.sample_step_m / wheelsets;
+            self.pressure.add_patch(&self.patch, r, &self.law, weight);
             let placed = PlacedPatch {
                 strips: &self.patch.strips,
                 s_wheel: r.s_wheel_m,
@@ -246,6 +307,7 @@ impl WearLoadProvider for DynamicsWearProvider<'_> {
         let started = std::time::Instant::now();
         let mut per_state = Vec::with_capacity(self.friction.len());
         let mut records = 0;
+        self.pressure = PressureDiagnostics::default();
         for state in self.friction.clone() {
             let history = self.contact_history(wheel, rail, state.friction)?;
             records += history.len();
@@ -261,6 +323,7 @@ impl WearLoadProvider for DynamicsWearProvider<'_> {
             dynamics_runs: self.friction.len(),
             contact_records: records,
             seconds: started.elapsed().as_secs_f64(),
+            pressure: self.pressure,
         });
         if let Some(bar) = &self.progress {
             bar.set_message(format!(

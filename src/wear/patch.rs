@@ -77,6 +77,33 @@ pub fn local_strip_wear(
     }
 }
 
+/// The worn volume per passage of a patch under a local law and the part of it from the
+/// Archard map's seizure region (elements at p ≥ 0.8 H, coefficient k4), both in m³ per
+/// passage (Σ q dx dy over the elements). Issue 15 reports the seizure share step by step:
+/// a share that grows from step to step is the signature of the numerical feedback through
+/// the profile (narrow features → small patches → high pressure → k4 → narrower features).
+/// Other laws have no seizure region: (volume, 0).
+pub fn seizure_volume(law: &WearLaw, local: &LocalSolution, rolling_speed: f64) -> (f64, f64) {
+    let WearLaw::Archard(p) = law else {
+        return (0.0, 0.0);
+    };
+    let threshold = p.seizure_pressure_fraction * p.hardness_pa;
+    let (mut total, mut seizure) = (0.0, 0.0);
+    for (j, strip) in local.strips.iter().enumerate() {
+        let row = &local.elements[j * local.nx..(j + 1) * local.nx];
+        for e in row {
+            let volume = p.depth_gradient(e.pressure, e.slip_velocity.norm(), rolling_speed)
+                * strip.dx
+                * strip.dy;
+            total += volume;
+            if e.pressure >= threshold {
+                seizure += volume;
+            }
+        }
+    }
+    (total, seizure)
+}
+
 /// Lateral load of a Hertzian ellipse with lateral semi-axis `b` (m) and normal force `n`
 /// (N), in `strips` equal strips: f(η) = 3N/(4b)·(1 − η²/b²), which integrates to N.
 pub fn hertz_lateral_load(b: f64, normal_force: f64, strips: usize, out: &mut Vec<LateralLoad>) {
