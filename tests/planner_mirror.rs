@@ -14,9 +14,8 @@ mod common;
 
 use std::collections::BTreeMap;
 
-use railwear::planner::engine::{plan, PlanOptions};
+use railwear::planner::engine::plan;
 use railwear::planner::record::{PlanResult, SampleOutcome};
-use railwear::planner::Shard;
 
 /// Sd of every wheel at every snapshot, by (vehicle, class, snapshot).
 fn flange_thickness(result: &PlanResult) -> BTreeMap<(usize, usize, usize), f64> {
@@ -32,14 +31,7 @@ fn flange_thickness(result: &PlanResult) -> BTreeMap<(usize, usize, usize), f64>
 
 #[test]
 fn mirroring_the_middle_arc_leaves_the_forecast_within_two_percent_of_the_sd_loss() {
-    let options = PlanOptions {
-        samples: 1,
-        seed: 11,
-        threads: Some(2),
-        shard: Shard::WHOLE,
-        max_minutes: None,
-        progress: false,
-    };
+    let options = common::one_sample(11);
     let left =
         flange_thickness(&plan(&common::ring_scenario("mirror-left", 300.0), &options).unwrap());
     let right =

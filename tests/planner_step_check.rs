@@ -11,42 +11,21 @@
 
 mod common;
 
-use railwear::planner::engine::{plan, PlanOptions};
-use railwear::planner::step_check::{halved, StepCheck};
-use railwear::planner::{Forecast, Shard};
+use railwear::planner::engine::plan;
+use railwear::planner::step_check::{halved, scaled, StepCheck};
+use railwear::planner::Forecast;
 use railwear::scenario::Scenario;
-use railwear::wear::StepStrategy;
 
 fn forecast(scenario: &Scenario) -> Forecast {
-    let options = PlanOptions {
-        samples: 1,
-        seed: 11,
-        threads: Some(2),
-        shard: Shard::WHOLE,
-        max_minutes: None,
-        progress: false,
-    };
-    Forecast::fold(&plan(scenario, &options).unwrap()).unwrap()
+    Forecast::fold(&plan(scenario, &common::one_sample(11)).unwrap()).unwrap()
 }
 
 #[test]
 fn the_step_check_estimate_covers_the_coarse_error_at_the_observed_order() {
     let mut coarse = common::ring_scenario("step-check", 300.0);
-    // The ring's own wheel step is 0.05 mm; start at twice that.
-    coarse.planner.step = match coarse.planner.step {
-        StepStrategy::Adaptive {
-            wheel_depth_mm,
-            rail_depth_mm,
-            max_wheel_km,
-            max_rail_axle_passages,
-        } => StepStrategy::Adaptive {
-            wheel_depth_mm: 2.0 * wheel_depth_mm,
-            rail_depth_mm: 2.0 * rail_depth_mm,
-            max_wheel_km,
-            max_rail_axle_passages,
-        },
-        other => panic!("the ring has adaptive steps, not {other:?}"),
-    };
+    // The ring's own wheel step is 0.05 mm; start at twice that (its caps, far from
+    // binding on the ring, double too).
+    coarse.planner.step = scaled(&coarse.planner.step, 2.0);
     let mut fine = coarse.clone();
     fine.planner.step = halved(&coarse.planner.step);
     let mut finer = coarse.clone();

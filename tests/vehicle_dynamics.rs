@@ -21,15 +21,20 @@ fn crate_path(rel: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
 }
 
-fn manchester() -> (VehicleModel, VehicleContacts) {
-    let model = VehicleModel::load(&crate_path("fleets/vehicles/manchester.toml")).unwrap();
-    let contacts = vehicle_contacts(
-        &model,
+/// The contact tables of `model` on new UIC60 1:40 at 1435 mm.
+fn standard_contacts(model: &VehicleModel) -> VehicleContacts {
+    vehicle_contacts(
+        model,
         &Rails::standard(),
         Default::default(),
         &mut TableCache::new(),
     )
-    .unwrap();
+    .unwrap()
+}
+
+fn manchester() -> (VehicleModel, VehicleContacts) {
+    let model = VehicleModel::load(&crate_path("fleets/vehicles/manchester.toml")).unwrap();
+    let contacts = standard_contacts(&model);
     (model, contacts)
 }
 
@@ -62,9 +67,9 @@ fn crowned_rail() -> Profile {
     Profile::new(ProfileKind::Rail, rail).unwrap()
 }
 
-/// A lone wheelset (the Manchester one's mass and inertias) of the axle kind, with `wheel`
-/// profiles; its file goes to a temporary folder.
-fn lone_wheelset(dir: &Path, wheel: &Profile, axle: &str) -> VehicleModel {
+/// A lone S1002 wheelset of the axle kind and mass (the Manchester one's inertias); its file
+/// goes to a temporary folder.
+fn wheelset_model(dir: &Path, axle: &str, mass_kg: f64) -> VehicleModel {
     std::fs::create_dir_all(dir).unwrap();
     let text = format!(
         r#"
@@ -78,7 +83,7 @@ name = "ws"
 kind = "wheelset"
 axle = "{axle}"
 x_m = 0.0
-mass_kg = 1813.0
+mass_kg = {mass_kg:?}
 ixx_kgm2 = 1120.0
 iyy_kgm2 = 112.0
 izz_kgm2 = 1120.0
@@ -86,9 +91,13 @@ izz_kgm2 = 1120.0
     );
     let file = dir.join("vehicle.toml");
     std::fs::write(&file, text).unwrap();
-    let model = VehicleModel::load(&file).unwrap();
+    VehicleModel::load(&file).unwrap()
+}
+
+/// A lone wheelset (the Manchester one's mass, 1813 kg) with `wheel` profiles.
+fn lone_wheelset(dir: &Path, wheel: &Profile, axle: &str) -> VehicleModel {
     let name = String::from("test wheel");
-    model
+    wheelset_model(dir, axle, 1813.0)
         .with_wheelset_profiles(0, [wheel.clone(), wheel.clone()], [name.clone(), name])
         .unwrap()
 }
@@ -533,37 +542,8 @@ struct ForceProbe {
 
 impl ForceProbe {
     fn new() -> Self {
-        let dir = temp_dir("continuity");
-        std::fs::create_dir_all(&dir).unwrap();
-        let file = dir.join("heavy.toml");
-        std::fs::write(
-            &file,
-            r#"
-name = "heavy wheelset"
-[wheels]
-profile = "s1002"
-radius_mm = 460.0
-flange_back_mm = 1360.0
-[[body]]
-name = "ws"
-kind = "wheelset"
-axle = "solid"
-x_m = 0.0
-mass_kg = 10000.0
-ixx_kgm2 = 1120.0
-iyy_kgm2 = 112.0
-izz_kgm2 = 1120.0
-"#,
-        )
-        .unwrap();
-        let model = VehicleModel::load(&file).unwrap();
-        let contacts = vehicle_contacts(
-            &model,
-            &Rails::standard(),
-            Default::default(),
-            &mut TableCache::new(),
-        )
-        .unwrap();
+        let model = wheelset_model(&temp_dir("continuity"), "solid", 10_000.0);
+        let contacts = standard_contacts(&model);
         Self {
             model,
             contacts,

@@ -25,13 +25,19 @@ use crate::wear::StepStrategy;
 
 /// The step strategy with every step halved (see the module docs).
 pub fn halved(step: &StepStrategy) -> StepStrategy {
+    scaled(step, 0.5)
+}
+
+/// The step strategy with every step size — depth thresholds, caps, constant sizes —
+/// multiplied by `factor` (> 0).
+pub fn scaled(step: &StepStrategy, factor: f64) -> StepStrategy {
     match *step {
         StepStrategy::Constant {
             wheel_km,
             rail_axle_passages,
         } => StepStrategy::Constant {
-            wheel_km: 0.5 * wheel_km,
-            rail_axle_passages: 0.5 * rail_axle_passages,
+            wheel_km: factor * wheel_km,
+            rail_axle_passages: factor * rail_axle_passages,
         },
         StepStrategy::Adaptive {
             wheel_depth_mm,
@@ -39,10 +45,10 @@ pub fn halved(step: &StepStrategy) -> StepStrategy {
             max_wheel_km,
             max_rail_axle_passages,
         } => StepStrategy::Adaptive {
-            wheel_depth_mm: 0.5 * wheel_depth_mm,
-            rail_depth_mm: 0.5 * rail_depth_mm,
-            max_wheel_km: 0.5 * max_wheel_km,
-            max_rail_axle_passages: 0.5 * max_rail_axle_passages,
+            wheel_depth_mm: factor * wheel_depth_mm,
+            rail_depth_mm: factor * rail_depth_mm,
+            max_wheel_km: factor * max_wheel_km,
+            max_rail_axle_passages: factor * max_rail_axle_passages,
         },
     }
 }

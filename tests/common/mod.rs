@@ -292,3 +292,15 @@ fn mirror_middle_arc(text: &str, radius_m: f64) -> String {
         &text[offset + key.len()..]
     )
 }
+
+/// Plan options of one sample with `seed` on two threads, no progress bar.
+pub fn one_sample(seed: u64) -> railwear::planner::engine::PlanOptions {
+    railwear::planner::engine::PlanOptions {
+        samples: 1,
+        seed,
+        threads: Some(2),
+        shard: railwear::planner::Shard::WHOLE,
+        max_minutes: None,
+        progress: false,
+    }
+}
