@@ -169,6 +169,27 @@ fn pressure_lines(s: &mut String, log: &[ProviderCall]) {
         "patches with p0 > {HIGH_PRESSURE_FACTOR} × 0.8 H per evaluation: {}",
         high.join(" ")
     );
+    let narrow: Vec<String> = log
+        .iter()
+        .map(|c| {
+            let p = &c.pressure;
+            if p.tracked_volume > 0.0 {
+                format!(
+                    "{} ({:.2} %)",
+                    p.narrow_patches,
+                    100.0 * p.narrow_volume / p.tracked_volume
+                )
+            } else {
+                p.narrow_patches.to_string()
+            }
+        })
+        .collect();
+    let _ = writeln!(
+        s,
+        "tracked-rail patches narrower (2b) than two node spacings per evaluation (their share \
+         of the worn volume): {}",
+        narrow.join(" ")
+    );
     if let Some(run) = growing_run(log) {
         let _ = writeln!(
             s,
@@ -423,6 +444,9 @@ mod tests {
                     seizure_volume: share,
                     patches: 1,
                     high_pressure_patches: 0,
+                    narrow_patches: 0,
+                    tracked_volume: 1.0,
+                    narrow_volume: 0.0,
                 },
             })
             .collect()

@@ -69,6 +69,12 @@ pub struct PressureDiagnostics {
     pub seizure_volume: f64,
     pub patches: usize,
     pub high_pressure_patches: usize,
+    /// Patches on the tracked rail narrower (2b) than two node spacings of its profile:
+    /// features the profile's nodes cannot resolve (issue 15).
+    pub narrow_patches: usize,
+    /// The tracked rail's patches' part of `volume`, and the narrow patches' part of that.
+    pub tracked_volume: f64,
+    pub narrow_volume: f64,
 }
 
 impl PressureDiagnostics {
@@ -265,6 +271,9 @@ impl<'a> DynamicsWearProvider<'a> {
         let mut tracked = RunAccumulator::new(&wheel_grid, &tracked_grid);
         let mut untracked = RunAccumulator::new(&wheel_grid, &other_grid);
         let wheelsets = self.vehicle.wheelsets.len() as f64;
+        // Mean node spacing of the tracked rail (m): a patch of lateral width 2b below two of
+        // them is narrower than the profile resolves.
+        let node_spacing = rail.total_length() / (rail.len().max(2) - 1) as f64;
         let mut last_sample = f64::NAN;
         for r in records {
             if r.distance_m != last_sample {
@@ -277,6 +286,13 @@ impl<'a> DynamicsWearProvider<'a> {
                 .compute(&self.law, &self.local_model, self.settings.material, r)?;
             let weight = r.share * self.sample_step_m / wheelsets;
             self.pressure.add_patch(&self.patch, r, &self.law, weight);
+            if side == self.tracked {
+                self.pressure.tracked_volume += weight * self.patch.volume;
+            }
+            if side == self.tracked && r.b_m < node_spacing {
+                self.pressure.narrow_patches += 1;
+                self.pressure.narrow_volume += weight * self.patch.volume;
+            }
             let placed = PlacedPatch {
                 strips: &self.patch.strips,
                 s_wheel: r.s_wheel_m,
