@@ -461,9 +461,7 @@ impl<'a> VehicleSystem<'a> {
         };
         let (left, right) = (lookup(Side::Left)?, lookup(Side::Right)?);
         if left.weight_second == 0.0 && right.weight_second == 0.0 {
-            let mut wheels = self.scratch.wheelsets[w].wheels;
-            let q = self.contact_of_sets(s_ref, w, [&left.sets[0], &right.sets[0]], &mut wheels)?;
-            self.scratch.wheelsets[w].wheels = wheels;
+            let q = self.contact_of_sets(s_ref, w, [&left.sets[0], &right.sets[0]], false)?;
             self.scratch.wheelsets[w].input.vertical_load = q;
         } else {
             self.blended_contact(s_ref, w, &left, &right)?;
@@ -492,23 +490,21 @@ impl<'a> VehicleSystem<'a> {
         let mut merged = self.scratch.wheelsets[w].wheels;
         merged.iter_mut().for_each(WheelResult::clear);
         let mut load = [0.0; 2];
-        let mut wheels = self.scratch.blend_buffer;
         for a in 0..2 {
             for b in 0..2 {
                 let weight = weights[0][a] * weights[1][b];
                 if weight == 0.0 {
                     continue;
                 }
-                let q =
-                    self.contact_of_sets(s_ref, w, [&left.sets[a], &right.sets[b]], &mut wheels)?;
+                let q = self.contact_of_sets(s_ref, w, [&left.sets[a], &right.sets[b]], true)?;
                 let is_dominant = [a, b] == dominant;
+                let wheels = &self.scratch.blend_buffer;
                 for k in 0..2 {
                     merged[k].add_weighted(&wheels[k], weight, is_dominant);
                     load[k] += weight * q[k];
                 }
             }
         }
-        self.scratch.blend_buffer = wheels;
         self.scratch.wheelsets[w].wheels = merged;
         self.scratch.wheelsets[w].input.vertical_load = load;
         Ok(())
@@ -516,19 +512,27 @@ impl<'a> VehicleSystem<'a> {
 
     /// The contact of wheelset `w` with the given point sets [left, right]: the wheel loads
     /// from the vertical and roll balance with the touching points' lateral positions, then
-    /// the normal and tangential forces, into `wheels`; returns the wheel loads Q (N).
+    /// the normal and tangential forces, into the wheelset's state (or, `into_buffer`, the
+    /// blend's buffer: written in place, since a wheel result of up to
+    /// [`MAX_WHEEL_PATCHES`](super::wheel_forces::MAX_WHEEL_PATCHES) patches is ≈ 5 kB);
+    /// returns the wheel loads Q (N).
     fn contact_of_sets(
         &mut self,
         s_ref: f64,
         w: usize,
         points: [&SidePoints; 2],
-        wheels: &mut [WheelResult; 2],
+        into_buffer: bool,
     ) -> Result<[f64; 2], DynamicsError> {
         let ws: &Wheelset = &self.model.wheelsets[w];
         let body = &self.model.bodies[ws.body];
         let frame = self.scratch.frames[ws.body];
         let sc = &mut self.scratch;
         let mut input = sc.wheelsets[w].input;
+        let wheels = if into_buffer {
+            &mut sc.blend_buffer
+        } else {
+            &mut sc.wheelsets[w].wheels
+        };
         let offsets = sc
             .solver
             .prepare(points, &input, self.static_wheel_load[w], wheels)
