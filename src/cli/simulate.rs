@@ -18,7 +18,8 @@ use crate::report::plot::{render, Line, LineFigure, LinePanel};
 use crate::report::profile_plot::{plot_profiles, LabelledProfile};
 use crate::report::tables::{write_tables, ColumnData, Table};
 use crate::simulate::{
-    prepare, PreparedCase, ProviderCall, SimulationResult, HIGH_PRESSURE_FACTOR,
+    prepare, PreparedCase, PressureDiagnostics, ProviderCall, SimulationResult,
+    HIGH_PRESSURE_FACTOR,
 };
 use crate::wear::Snapshot;
 
@@ -139,56 +140,40 @@ fn summary(
 /// Issue 15: the seizure share of the worn volume and the count of high-pressure patches,
 /// evaluation by evaluation, and a flag when the share grows step after step.
 fn pressure_lines(s: &mut String, log: &[ProviderCall]) {
-    let shares: Vec<String> = log
-        .iter()
-        .map(|c| {
-            let share = c.pressure.seizure_share();
-            if share.is_finite() {
-                format!("{:.1}", 100.0 * share)
-            } else {
-                "–".into()
-            }
-        })
-        .collect();
+    let shares = per_evaluation(log, |p| {
+        let share = p.seizure_share();
+        if share.is_finite() {
+            format!("{:.1}", 100.0 * share)
+        } else {
+            "–".into()
+        }
+    });
     let _ = writeln!(
         s,
-        "seizure share of the worn volume per evaluation (%, Archard map p ≥ 0.8 H): {}",
-        shares.join(" ")
+        "seizure share of the worn volume per evaluation (%, Archard map p ≥ 0.8 H): {shares}"
     );
-    let high: Vec<String> = log
-        .iter()
-        .map(|c| {
+    let high = per_evaluation(log, |p| {
+        format!("{}/{}", p.high_pressure_patches, p.patches)
+    });
+    let _ = writeln!(
+        s,
+        "patches with p0 > {HIGH_PRESSURE_FACTOR} × 0.8 H per evaluation: {high}"
+    );
+    let narrow = per_evaluation(log, |p| {
+        if p.tracked_volume > 0.0 {
             format!(
-                "{}/{}",
-                c.pressure.high_pressure_patches, c.pressure.patches
+                "{} ({:.2} %)",
+                p.narrow_patches,
+                100.0 * p.narrow_volume / p.tracked_volume
             )
-        })
-        .collect();
-    let _ = writeln!(
-        s,
-        "patches with p0 > {HIGH_PRESSURE_FACTOR} × 0.8 H per evaluation: {}",
-        high.join(" ")
-    );
-    let narrow: Vec<String> = log
-        .iter()
-        .map(|c| {
-            let p = &c.pressure;
-            if p.tracked_volume > 0.0 {
-                format!(
-                    "{} ({:.2} %)",
-                    p.narrow_patches,
-                    100.0 * p.narrow_volume / p.tracked_volume
-                )
-            } else {
-                p.narrow_patches.to_string()
-            }
-        })
-        .collect();
+        } else {
+            p.narrow_patches.to_string()
+        }
+    });
     let _ = writeln!(
         s,
         "tracked-rail patches narrower (2b) than two node spacings per evaluation (their share \
-         of the worn volume): {}",
-        narrow.join(" ")
+         of the worn volume): {narrow}"
     );
     if let Some(run) = growing_run(log) {
         let _ = writeln!(
@@ -198,6 +183,14 @@ fn pressure_lines(s: &mut String, log: &[ProviderCall]) {
              wear); check the step and the smoothing"
         );
     }
+}
+
+/// One figure per evaluation, space-separated.
+fn per_evaluation(log: &[ProviderCall], figure: impl Fn(&PressureDiagnostics) -> String) -> String {
+    log.iter()
+        .map(|c| figure(&c.pressure))
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 /// The length of the run of strict increases of the seizure share that ends at the last
@@ -430,7 +423,6 @@ fn write_rail(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::simulate::PressureDiagnostics;
 
     fn log(shares: &[f64]) -> Vec<ProviderCall> {
         shares

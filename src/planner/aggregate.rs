@@ -38,6 +38,7 @@ use std::collections::BTreeSet;
 
 use super::record::{
     CacheStats, PlanLayout, PlanResult, SampleOutcome, SampleOutput, SampleRecord, SampledInputs,
+    WheelClassInfo,
 };
 use crate::stats::manifold::PositionSummary;
 use crate::stats::{Manifold, MeanVariance, SampleSet};
@@ -234,6 +235,44 @@ fn done_outputs<'a>(view: &[&'a SampleRecord]) -> Vec<(u32, &'a SampleOutput)> {
 }
 
 impl Forecast {
+    /// Index of the last snapshot (the horizon).
+    pub fn last_snapshot(&self) -> Option<usize> {
+        self.layout.snapshot_days.len().checked_sub(1)
+    }
+
+    /// The wheel class of the layout with the lowest mean Sd at the horizon among those
+    /// `keep` accepts (ties: the lower index).
+    pub fn worst_class(&self, keep: impl Fn(&WheelClassInfo) -> bool) -> Option<usize> {
+        let last = self.last_snapshot()?;
+        self.layout
+            .wheel_classes
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| keep(c))
+            .filter_map(|(c, _)| Some((c, self.wheel_measures.get(c)?.get(last)?.sd.mean)))
+            .filter(|(_, sd)| sd.is_finite())
+            .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
+            .map(|(c, _)| c)
+    }
+
+    /// The rails with a median side wear at the horizon, most worn first (ties: the lower
+    /// index).
+    pub fn rails_by_side_wear(&self) -> Vec<usize> {
+        let Some(last) = self.last_snapshot() else {
+            return Vec::new();
+        };
+        let mut rails: Vec<(usize, f64)> = self
+            .rail_measures
+            .iter()
+            .zip(&self.layout.rails)
+            .enumerate()
+            .filter_map(|(r, (m, _))| Some((r, m.get(last)?.side.p50)))
+            .filter(|(_, v)| v.is_finite())
+            .collect();
+        rails.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+        rails.into_iter().map(|(r, _)| r).collect()
+    }
+
     /// Folds `result` (see the module documentation for order, failures and units).
     pub fn fold(result: &PlanResult) -> Result<Forecast, FoldError> {
         check_result(result)?;

@@ -92,20 +92,11 @@ impl StepCheck {
     }
 }
 
-fn last_snapshot(f: &Forecast) -> Option<usize> {
-    f.layout.snapshot_days.len().checked_sub(1)
-}
-
 /// The class with the lowest mean Sd at the horizon in the coarse run.
 fn worst_wheel_pair(coarse: &Forecast, fine: &Forecast) -> Option<MeasurePair> {
-    let last = last_snapshot(coarse)?;
-    let (class, sd) = coarse
-        .wheel_measures
-        .iter()
-        .enumerate()
-        .filter_map(|(c, m)| Some((c, m.get(last)?.sd)))
-        .filter(|(_, sd)| sd.mean.is_finite())
-        .min_by(|a, b| a.1.mean.total_cmp(&b.1.mean).then(a.0.cmp(&b.0)))?;
+    let last = coarse.last_snapshot()?;
+    let class = coarse.worst_class(|_| true)?;
+    let sd = coarse.wheel_measures.get(class)?.get(last)?.sd;
     let fine_sd = fine.wheel_measures.get(class)?.get(last)?.sd;
     Some(MeasurePair {
         what: format!(
@@ -121,37 +112,28 @@ fn worst_wheel_pair(coarse: &Forecast, fine: &Forecast) -> Option<MeasurePair> {
 /// The rail with the largest median side wear at the horizon in the coarse run: its median
 /// side wear and median worn area.
 fn most_worn_rail_pairs(coarse: &Forecast, fine: &Forecast) -> Vec<MeasurePair> {
-    let Some(last) = last_snapshot(coarse) else {
-        return Vec::new();
+    let pairs = || -> Option<Vec<MeasurePair>> {
+        let last = coarse.last_snapshot()?;
+        let rail = *coarse.rails_by_side_wear().first()?;
+        let label = &coarse.layout.rails.get(rail)?.label;
+        let (m, f) = (
+            coarse.rail_measures.get(rail)?.get(last)?,
+            fine.rail_measures.get(rail)?.get(last)?,
+        );
+        Some(vec![
+            MeasurePair {
+                what: format!("median side wear of {label}"),
+                coarse: m.side.p50,
+                fine: f.side.p50,
+                sample_sd: m.side.sd,
+            },
+            MeasurePair {
+                what: format!("median worn area of {label}"),
+                coarse: m.worn_area.p50,
+                fine: f.worn_area.p50,
+                sample_sd: m.worn_area.sd,
+            },
+        ])
     };
-    let worst = coarse
-        .rail_measures
-        .iter()
-        .enumerate()
-        .filter_map(|(r, m)| Some((r, *m.get(last)?)))
-        .filter(|(_, m)| m.side.p50.is_finite())
-        .max_by(|a, b| a.1.side.p50.total_cmp(&b.1.side.p50).then(b.0.cmp(&a.0)));
-    let Some((rail, m)) = worst else {
-        return Vec::new();
-    };
-    let (Some(label), Some(f)) = (
-        coarse.layout.rails.get(rail).map(|r| r.label.clone()),
-        fine.rail_measures.get(rail).and_then(|m| m.get(last)),
-    ) else {
-        return Vec::new();
-    };
-    vec![
-        MeasurePair {
-            what: format!("median side wear of {label}"),
-            coarse: m.side.p50,
-            fine: f.side.p50,
-            sample_sd: m.side.sd,
-        },
-        MeasurePair {
-            what: format!("median worn area of {label}"),
-            coarse: m.worn_area.p50,
-            fine: f.worn_area.p50,
-            sample_sd: m.worn_area.sd,
-        },
-    ]
+    pairs().unwrap_or_default()
 }

@@ -179,16 +179,7 @@ fn inputs_section(s: &mut String, f: &Forecast) {
 
 /// The class of `vehicle_type` with the lowest mean Sd at the last snapshot.
 fn worst_class(f: &Forecast, vehicle_type: &str) -> Option<usize> {
-    let last = f.layout.snapshot_days.len().checked_sub(1)?;
-    f.layout
-        .wheel_classes
-        .iter()
-        .enumerate()
-        .filter(|(_, c)| c.vehicle_type == vehicle_type)
-        .filter_map(|(i, _)| Some((i, f.wheel_measures.get(i)?.get(last)?.sd.mean)))
-        .filter(|(_, sd)| sd.is_finite())
-        .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
-        .map(|(i, _)| i)
+    f.worst_class(|c| c.vehicle_type == vehicle_type)
 }
 
 fn vehicle_types(f: &Forecast) -> Vec<String> {
@@ -311,18 +302,10 @@ fn limits_section(s: &mut String, f: &Forecast) {
 
 fn rails_section(s: &mut String, f: &Forecast) {
     let _ = writeln!(s, "## Most worn rails at the horizon\n");
-    let Some(last) = f.layout.snapshot_days.len().checked_sub(1) else {
+    let Some(last) = f.last_snapshot() else {
         return;
     };
-    let mut rails: Vec<(usize, f64)> = f
-        .rail_measures
-        .iter()
-        .zip(&f.layout.rails)
-        .enumerate()
-        .filter_map(|(r, (m, _))| Some((r, m.get(last)?.side.p50)))
-        .filter(|(_, v)| v.is_finite())
-        .collect();
-    rails.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+    let rails = f.rails_by_side_wear();
     if rails.is_empty() {
         let _ = writeln!(s, "No rail wear was recorded.\n");
         return;
@@ -333,7 +316,7 @@ fn rails_section(s: &mut String, f: &Forecast) {
          [mm] | vertical wear p50 [mm] |"
     );
     let _ = writeln!(s, "|---|---:|---:|---:|---:|---:|");
-    for &(r, _) in rails.iter().take(RAILS_LISTED) {
+    for &r in rails.iter().take(RAILS_LISTED) {
         let info = &f.layout.rails[r];
         let m = &f.rail_measures[r][last];
         let _ = writeln!(

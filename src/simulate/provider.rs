@@ -87,22 +87,35 @@ impl PressureDiagnostics {
         }
     }
 
-    fn add_patch(&mut self, patch: &PatchWear, r: &ContactRecord, law: &WearLaw, weight: f64) {
-        let seizure_pressure = match law {
-            WearLaw::Archard(p) => p.seizure_pressure_fraction * p.hardness_pa,
-            _ => {
-                let p = crate::wear::law::ArchardParams::default();
-                p.seizure_pressure_fraction * p.hardness_pa
-            }
-        };
+    /// Adds one patch (its volumes just computed in `patch`) standing for `weight` m of the
+    /// run, placed by `on`.
+    fn add_patch(&mut self, patch: &PatchWear, r: &ContactRecord, weight: f64, on: PatchPlace) {
         let p0 = 1.5 * r.normal_force_n / (std::f64::consts::PI * r.a_m * r.b_m);
         self.patches += 1;
-        if p0 > HIGH_PRESSURE_FACTOR * seizure_pressure {
+        if p0 > HIGH_PRESSURE_FACTOR * on.seizure_pressure {
             self.high_pressure_patches += 1;
         }
-        self.volume += weight * patch.volume;
+        let volume = weight * patch.volume;
+        self.volume += volume;
         self.seizure_volume += weight * patch.seizure_volume;
+        if let Some(node_spacing) = on.tracked_node_spacing {
+            self.tracked_volume += volume;
+            if r.b_m < node_spacing {
+                self.narrow_patches += 1;
+                self.narrow_volume += volume;
+            }
+        }
     }
+}
+
+/// What the diagnostics need of where a patch lies.
+#[derive(Debug, Clone, Copy)]
+struct PatchPlace {
+    /// The wear law's seizure pressure (Pa): the Archard law's, else the default Archard
+    /// map's 0.8 × 2.8 GPa.
+    seizure_pressure: f64,
+    /// On the tracked rail: its mean node spacing (m); `None` on the other rail.
+    tracked_node_spacing: Option<f64>,
 }
 
 /// Factor on the seizure pressure above which a patch counts as a high-pressure patch
@@ -274,6 +287,10 @@ impl<'a> DynamicsWearProvider<'a> {
         // Mean node spacing of the tracked rail (m): a patch of lateral width 2b below two of
         // them is narrower than the profile resolves.
         let node_spacing = rail.total_length() / (rail.len().max(2) - 1) as f64;
+        let seizure_pressure = match &self.law {
+            WearLaw::Archard(p) => p.seizure_pressure(),
+            _ => crate::wear::law::ArchardParams::default().seizure_pressure(),
+        };
         let mut last_sample = f64::NAN;
         for r in records {
             if r.distance_m != last_sample {
@@ -285,21 +302,18 @@ impl<'a> DynamicsWearProvider<'a> {
             self.patch
                 .compute(&self.law, &self.local_model, self.settings.material, r)?;
             let weight = r.share * self.sample_step_m / wheelsets;
-            self.pressure.add_patch(&self.patch, r, &self.law, weight);
-            if side == self.tracked {
-                self.pressure.tracked_volume += weight * self.patch.volume;
-            }
-            if side == self.tracked && r.b_m < node_spacing {
-                self.pressure.narrow_patches += 1;
-                self.pressure.narrow_volume += weight * self.patch.volume;
-            }
+            let place = PatchPlace {
+                seizure_pressure,
+                tracked_node_spacing: (side == self.tracked).then_some(node_spacing),
+            };
+            self.pressure.add_patch(&self.patch, r, weight, place);
             let placed = PlacedPatch {
                 strips: &self.patch.strips,
                 s_wheel: r.s_wheel_m,
                 s_rail: r.s_rail_m,
                 sign: side.sign(),
                 rolling_radius: r.rolling_radius_m,
-                distance_step: r.share * self.sample_step_m / wheelsets,
+                distance_step: weight,
             };
             if side == self.tracked {
                 tracked.add_patch(&placed);

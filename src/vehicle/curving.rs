@@ -329,10 +329,8 @@ pub fn steady_curving_within(
             _ => return Err(e),
         },
     };
-    let mut solution = solver.solution(case, q)?;
+    let mut solution = solver.solution(case, q, norm, outcome)?;
     solution.jacobian = solver.last_jacobian.take();
-    solution.residual = norm;
-    solution.outcome = outcome;
     Ok(solution)
 }
 
@@ -540,9 +538,14 @@ impl<'a> Newton<'a> {
     /// Keeps `other` as the best iterate if it is better than the current one.
     fn keep_better(&mut self, other: Option<(f64, DVector<f64>)>) {
         if let Some((norm, q)) = other {
-            if self.best.as_ref().is_none_or(|(b, _)| norm < *b) {
-                self.best = Some((norm, q));
-            }
+            self.offer_best(norm, &q);
+        }
+    }
+
+    /// Records `q` (scaled residual `norm`) as the best iterate if it beats the current one.
+    fn offer_best(&mut self, norm: f64, q: &DVector<f64>) {
+        if self.best.as_ref().is_none_or(|(b, _)| norm < *b) {
+            self.best = Some((norm, q.clone()));
         }
     }
 
@@ -590,9 +593,7 @@ impl<'a> Newton<'a> {
         for iteration in 0..MAX_NEWTON_ITERATIONS {
             self.iterations = iteration;
             self.residual_norm = norm;
-            if self.best.as_ref().is_none_or(|(b, _)| norm < *b) {
-                self.best = Some((norm, q.clone()));
-            }
+            self.offer_best(norm, &q);
             if norm < RESIDUAL_TOLERANCE {
                 self.last_jacobian = Some(jacobian);
                 return Ok(q);
@@ -719,9 +720,7 @@ impl<'a> Newton<'a> {
                     std::mem::swap(r, &mut trial_r);
                     norm = self.norm(r);
                     merit = self.merit(r);
-                    if self.best.as_ref().is_none_or(|(b, _)| norm < *b) {
-                        self.best = Some((norm, q.clone()));
-                    }
+                    self.offer_best(norm, q);
                     lambda = (lambda / 3.0).max(LM_MIN_DAMPING);
                     fresh = false;
                 }
@@ -839,11 +838,14 @@ impl<'a> Newton<'a> {
         Ok(())
     }
 
-    /// The outputs at the solved positions.
+    /// The outputs at the solved positions, reached with scaled residual `residual` as
+    /// `outcome` says.
     fn solution(
         &mut self,
         case: &CurvingCase,
         q: DVector<f64>,
+        residual: f64,
+        outcome: SolveOutcome,
     ) -> Result<CurvingSolution, DynamicsError> {
         let n = q.len();
         let mut r = DVector::zeros(n);
@@ -891,8 +893,8 @@ impl<'a> Newton<'a> {
                 * 1e3,
             positions: q,
             iterations: self.iterations,
-            residual: self.residual_norm,
-            outcome: SolveOutcome::Converged(SolveStage::Centred),
+            residual,
+            outcome,
             body_centripetal_n: body_centripetal,
             wheel_lateral_n: wheel_lateral,
             jacobian: None,

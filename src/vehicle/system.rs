@@ -487,8 +487,7 @@ impl<'a> VehicleSystem<'a> {
     ) -> Result<(), DynamicsError> {
         let weights = [left, right].map(|l| [1.0 - l.weight_second, l.weight_second]);
         let dominant = [left, right].map(|l| usize::from(l.weight_second > 0.5));
-        let mut merged = self.scratch.wheelsets[w].wheels;
-        merged.iter_mut().for_each(WheelResult::clear);
+        let mut merged = [WheelResult::default(); 2];
         let mut load = [0.0; 2];
         for a in 0..2 {
             for b in 0..2 {

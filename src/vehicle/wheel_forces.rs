@@ -135,14 +135,6 @@ impl WheelResult {
         &self.patches[..self.count]
     }
 
-    /// Empties the result for [`Self::add_weighted`].
-    pub fn clear(&mut self) {
-        *self = Self {
-            patches: self.patches,
-            ..Default::default()
-        };
-    }
-
     /// Adds `weight` × `other` (forces, moments, spin) and `other`'s patches with their
     /// shares scaled by `weight`: a blend of point sets across a contact jump. The primary
     /// point is the dominant set's (the first added with the largest weight).

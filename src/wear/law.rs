@@ -208,10 +208,15 @@ impl ArchardParams {
         positive(L, "hardness_pa", self.hardness_pa)
     }
 
+    /// The pressure from which the map is in its seizure region, 0.8 H by default (Pa).
+    pub fn seizure_pressure(&self) -> f64 {
+        self.seizure_pressure_fraction * self.hardness_pa
+    }
+
     /// The wear coefficient k (−) at sliding speed `v_slip` (m/s) and pressure `p` (Pa),
     /// after the lubrication reduction.
     pub fn coefficient(&self, v_slip: f64, pressure: f64) -> f64 {
-        let dry = if pressure >= self.seizure_pressure_fraction * self.hardness_pa {
+        let dry = if pressure >= self.seizure_pressure() {
             self.k4
         } else if v_slip < self.v_mild_severe_mps {
             self.k1

@@ -87,7 +87,7 @@ pub fn seizure_volume(law: &WearLaw, local: &LocalSolution, rolling_speed: f64) 
     let WearLaw::Archard(p) = law else {
         return (0.0, 0.0);
     };
-    let threshold = p.seizure_pressure_fraction * p.hardness_pa;
+    let threshold = p.seizure_pressure();
     let (mut total, mut seizure) = (0.0, 0.0);
     for (j, strip) in local.strips.iter().enumerate() {
         let row = &local.elements[j * local.nx..(j + 1) * local.nx];
