@@ -823,12 +823,12 @@ fn the_summary_counts_the_solves_by_outcome() {
     result.cache = CacheStats {
         requests: 1000,
         computed: 250,
-        worst_residual: 3.2e-3,
+        worst_residual: 3.2e-9,
         reused_solves: 7,
         unworn_cells: 2,
-        accepted_stalls: 11,
         converged: ConvergedByStage {
             warm: 200,
+            other_flanges: 11,
             centred: 20,
             yaw_held: 5,
             continuation: 4,
@@ -839,20 +839,21 @@ fn the_summary_counts_the_solves_by_outcome() {
     let summary = text(&files, "summary.md");
     assert!(summary.contains("## Steady-curving solves"), "{summary}");
     assert!(summary.contains("- 250 solves in all;"), "{summary}");
-    assert!(summary.contains("- 11 (4.4 %) stalled above"), "{summary}");
-    assert!(summary.contains("- 230 (92.0 %) converged"), "{summary}");
+    assert!(summary.contains("- 0 stalls accepted"), "{summary}");
+    assert!(summary.contains("- 241 (96.4 %) converged"), "{summary}");
+    assert!(summary.contains("other flanges: 11 (4.4 %);"), "{summary}");
     assert!(summary.contains("(warm start): 200 (80.0 %);"), "{summary}");
     assert!(
         summary.contains("run into the curve: 1 (0.4 %);"),
         "{summary}"
     );
     assert!(
-        summary.contains("- 7 (2.8 %) stalled above that"),
+        summary.contains("- 7 (2.8 %) failed from every start"),
         "{summary}"
     );
     assert!(summary.contains("- 2 wide-curve cells"), "{summary}");
     assert!(
-        summary.contains("3.2e-3 of the vehicle weight"),
+        summary.contains("3.2e-9 of the vehicle weight"),
         "{summary}"
     );
 }

@@ -146,8 +146,7 @@ fn relative_difference(a: &[WearLoad], b: &[WearLoad]) -> f64 {
 /// On ideal track the time-domain run has settled on the arc 20 m after the whole coach
 /// entered it: each wheel's worn area per metre agrees with the steady-curving solve. Tolerance
 /// 5 % of the largest wheel's area: the time integration holds positions to 1 µm (rtol 1e-4,
-/// `vehicle::run`) and the equilibrium to 5e-3 of the weight (`ACCEPTED_RESIDUAL`), and a
-/// flanging wheelset's T-gamma moves by a few per cent across that residual; anything above
+/// `vehicle::run`) and the equilibrium to 1e-8 of the weight (`RESIDUAL_TOLERANCE`); anything above
 /// 5 % would be a different steady state (a missing force, a wrong sign of cant or hand).
 #[test]
 fn on_ideal_track_the_time_domain_loads_are_the_steady_curving_loads() {

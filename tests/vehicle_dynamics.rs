@@ -607,3 +607,52 @@ fn contact_forces_are_continuous_in_the_shift() {
         }
     }
 }
+
+/// Steady curving on the cases that stalled before the continuous contact forces and the
+/// settling fallback (issue 15): the Manchester coach on R 300 m at 90 km/h and on R 600 m at
+/// 30 km/h with 150 mm cant (cant excess), the A32 on R 2000 m, the Sirio on R 150 m at 60 and
+/// 90 km/h and on R 2105 m at 47.5 km/h (the wide curve of the default forecast where its
+/// independently rotating wheelsets stalled against the wrong flanges). Each must converge:
+/// the generalised-force residual below 1e-4 of the weight (the issue's 0.01 %; Newton's own
+/// tolerance is 1e-8). Independently of the residual, the wheels' lateral forces must carry
+/// the bodies' in-plane forces Σ m (V²κ cos β − g sin β) to 0.01 % of the weight plus the
+/// scalar-sum error of bodies whose frames differ in direction by up to L/R (≈ 0.1 rad for
+/// the 36 m Sirio on R 150 m: cos 0.1 = 0.995, i.e. 0.5 % of the in-plane force).
+#[test]
+fn steady_curving_converges_on_the_hard_cases() {
+    let cases = [
+        ("manchester", 300.0, 0.0, 90.0),
+        ("manchester", 600.0, 0.150, 30.0),
+        ("a32", 2000.0, 0.0, 70.0),
+        ("sirio", 150.0, 0.0, 60.0),
+        ("sirio", 150.0, 0.0, 90.0),
+        ("sirio", 2105.0, 0.0, 47.5),
+    ];
+    for (vehicle, radius_m, cant_m, speed_kmh) in cases {
+        let model =
+            VehicleModel::load(&crate_path(&format!("fleets/vehicles/{vehicle}.toml"))).unwrap();
+        let contacts = standard_contacts(&model);
+        let case = CurvingCase {
+            radius_m,
+            cant_m,
+            speed_mps: speed_kmh / 3.6,
+        };
+        let settings = DynamicsSettings::new(case.speed_mps, 0.3);
+        let s = steady_curving(&model, &contacts, &case, &settings)
+            .unwrap_or_else(|e| panic!("{vehicle} R {radius_m} m at {speed_kmh} km/h: {e}"));
+        let weight = model.total_mass_kg() * 9.80665;
+        let imbalance = (s.wheel_lateral_n - s.body_centripetal_n).abs();
+        eprintln!(
+            "{vehicle} R {radius_m} m {speed_kmh} km/h: {:?}, residual {:.1e} W, lateral \
+             imbalance {:.2e} W (in-plane force {:.2e} W)",
+            s.stage,
+            s.residual,
+            imbalance / weight,
+            s.body_centripetal_n.abs() / weight
+        );
+        assert!(s.residual < 1e-4);
+        let frames = (model.extent_m().1 - model.extent_m().0) / radius_m;
+        let bound = 1e-4 * weight + (1.0 - frames.cos()) * s.body_centripetal_n.abs();
+        assert!(imbalance <= bound, "imbalance {imbalance} N > {bound} N");
+    }
+}

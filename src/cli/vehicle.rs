@@ -226,6 +226,13 @@ fn curving_table(model: &VehicleModel, s: &CurvingSolution) -> String {
     );
     let _ = writeln!(
         out,
+        "equilibrium: residual {:.1e} of the weight after {} Newton iterations, from {}",
+        s.residual,
+        s.iterations,
+        s.stage.start()
+    );
+    let _ = writeln!(
+        out,
         "{:<14} {:>9} {:>10} | {:>5} {:>9} {:>9} {:>6} {:>9} {:>7}",
         "wheelset", "y_mm", "attack_mr", "wheel", "Y_kN", "Q_kN", "Y/Q", "Tγ_N", "patches"
     );

@@ -1036,14 +1036,13 @@ fn cache_stats(t: &Trajectories, scenario: &Scenario, records: &[SampleRecord]) 
     });
     let mut per_state = vec![0u64; scenario.planner.load_states().len()];
     let mut worst_residual: f64 = 0.0;
-    let (mut reused_solves, mut unworn_cells, mut accepted_stalls) = (0, 0, 0);
+    let (mut reused_solves, mut unworn_cells) = (0, 0);
     let mut converged = ConvergedByStage::default();
     for (f, c) in wheel_counts.chain(rail_counts) {
         per_state[f] += c.evaluations;
         worst_residual = worst_residual.max(c.worst_residual);
         reused_solves += c.reused;
         unworn_cells += c.dropped;
-        accepted_stalls += c.accepted_stalls;
         converged = converged.merged(&c.converged);
     }
     let computed: u64 = per_state.iter().sum();
@@ -1057,7 +1056,6 @@ fn cache_stats(t: &Trajectories, scenario: &Scenario, records: &[SampleRecord]) 
         worst_residual,
         reused_solves,
         unworn_cells,
-        accepted_stalls,
         converged,
     }
 }

@@ -59,14 +59,6 @@ impl LoadCore<'_> {
         }
     }
 
-    /// Solves accepted above the strict tolerance so far (0 for time-domain runs).
-    pub fn accepted_stalls(&self) -> u64 {
-        match self {
-            LoadCore::QuasiStatic(core) => core.accepted_stalls,
-            LoadCore::TimeDomain(_) => 0,
-        }
-    }
-
     /// Converged solves so far, by stage (none for time-domain runs).
     pub fn converged(&self) -> ConvergedByStage {
         match self {

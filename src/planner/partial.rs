@@ -335,10 +335,6 @@ pub fn merge_results(parts: Vec<PlanResult>) -> Result<PlanResult, MergeError> {
             .cache
             .unworn_cells
             .saturating_add(part.cache.unworn_cells);
-        merged.cache.accepted_stalls = merged
-            .cache
-            .accepted_stalls
-            .saturating_add(part.cache.accepted_stalls);
         merged.cache.converged = merged.cache.converged.merged(&part.cache.converged);
         merged.wall_seconds += part.wall_seconds;
         merged.records.extend(part.records);

@@ -20,21 +20,11 @@ use crate::operation::LeadingEnd;
 use crate::planner::record::ConvergedByStage;
 use crate::profile::Profile;
 use crate::simulate::{wear_fastsim_options, LocalPatchModel, PatchWear};
-use crate::vehicle::curving::{steady_curving_within, CurvingCase, SolveOutcome, WarmStart};
+use crate::vehicle::curving::{steady_curving_from, CurvingCase, WarmStart};
 use crate::vehicle::setup::{vehicle_contacts, Rails, TableCache};
 use crate::vehicle::{DynamicsSettings, VehicleModel};
 use crate::wear::accumulate::{PlacedPatch, RunAccumulator};
 use crate::wear::{EvolutionError, LoadBasis, WearGrid, WearLaw, WearLoad};
-
-/// Largest accepted equilibrium residual of a steady-curving solve (largest generalised-force
-/// imbalance over the vehicle weight). Newton reaches 1e-8 on smooth contact; with
-/// independently rotating wheels and a flange contact switching between iterates it stalls
-/// at 1e-4 … 5e-3 (the best iterate is then taken, without the time-domain settling run
-/// that costs ≈ 1.5 s per solve). 5e-3 of a 40 t tram's weight is ≈ 2 kN on one degree of
-/// freedom, of the order of 5–10 % of the flange force in a tight curve: the planner's
-/// quasi-static loads carry that error, well inside the wear-coefficient spread (log-sd
-/// 0.2). The worst residual accepted is reported in the summary.
-pub const ACCEPTED_RESIDUAL: f64 = 5e-3;
 
 /// Half range of the planner's contact tables (m): ±12 mm, the contact module's default
 /// range (issue 3), instead of the dynamics' ±20 mm. A steady state keeps each wheelset
@@ -228,9 +218,6 @@ pub struct QuasiStaticCore<'a> {
     pub cache: TableCache,
     /// Largest equilibrium residual accepted so far.
     pub worst_residual: f64,
-    /// Solves accepted above the strict tolerance ([`RESIDUAL_TOLERANCE`]) but below
-    /// [`ACCEPTED_RESIDUAL`]: stalls whose best iterate was taken.
-    pub accepted_stalls: u64,
     /// Solves that converged, by stage.
     pub converged: ConvergedByStage,
     patch: PatchWear,
@@ -258,7 +245,6 @@ impl<'a> QuasiStaticCore<'a> {
             law,
             cache: TableCache::with_half_range(PLANNER_TABLE_HALF_RANGE_M),
             worst_residual: 0.0,
-            accepted_stalls: 0,
             converged: ConvergedByStage::default(),
             patch: PatchWear::new(),
         }
@@ -266,9 +252,9 @@ impl<'a> QuasiStaticCore<'a> {
 
     /// Loads of the vehicle with `wheels` (fleet order) on `rails` (left/right of travel).
     ///
-    /// `allow_settling`: when Newton stalls above [`ACCEPTED_RESIDUAL`], retry from a
-    /// time-domain run into the curve (≈ 1 s for a tram); callers that can reuse the loads of
-    /// the previous state of the same cell pass `false` first.
+    /// `allow_settling`: when Newton stalls from every other start, retry from a time-domain
+    /// run into the curve (0.5–100 s for a tram, measured on the default forecast); callers
+    /// that can reuse the loads of the previous state of the same cell pass `false`.
     pub fn loads(
         &mut self,
         wheels: &[Profile],
@@ -306,21 +292,11 @@ impl<'a> QuasiStaticCore<'a> {
             cant_m: case.cant_m,
             speed_mps: case.speed_mps,
         };
-        let solution = steady_curving_within(
-            &model,
-            &contacts,
-            &curve,
-            &settings,
-            ACCEPTED_RESIDUAL,
-            allow_settling,
-            start,
-        )
-        .map_err(|e| provider_err(&e))?;
+        let solution =
+            steady_curving_from(&model, &contacts, &curve, &settings, allow_settling, start)
+                .map_err(|e| provider_err(&e))?;
         self.worst_residual = self.worst_residual.max(solution.residual);
-        match solution.outcome {
-            SolveOutcome::Converged(stage) => self.converged.add(stage),
-            SolveOutcome::AcceptedStall => self.accepted_stalls += 1,
-        }
+        self.converged.add(solution.stage);
         let wheel_grids: Vec<WearGrid> = wheels.iter().map(WearGrid::new).collect();
         let rail_grids = [
             WearGrid::new(&rails.profiles[0]),

@@ -296,16 +296,13 @@ pub struct CacheStats {
     /// Largest equilibrium residual accepted in a steady-curving solve (over the weight).
     #[serde(default)]
     pub worst_residual: f64,
-    /// Solves that stalled and reused their cell's loads of the previous state.
+    /// Solves whose every start stalled (warm, other flanges, cold): recorded failures, after
+    /// which the cell reused its loads of the previous state.
     #[serde(default)]
     pub reused_solves: u64,
     /// Wide-curve cells without an equilibrium, taken as unworn.
     #[serde(default)]
     pub unworn_cells: u64,
-    /// Solves that stalled above the strict residual tolerance and whose best iterate was
-    /// accepted (below the planner's accepted residual).
-    #[serde(default)]
-    pub accepted_stalls: u64,
     /// Solves that converged, by the stage that got there.
     #[serde(default)]
     pub converged: ConvergedByStage,
@@ -318,6 +315,8 @@ pub struct ConvergedByStage {
     pub warm: u64,
     pub centred: u64,
     pub yaw_held: u64,
+    #[serde(default)]
+    pub other_flanges: u64,
     pub continuation: u64,
     pub settling: u64,
 }
@@ -328,6 +327,7 @@ impl ConvergedByStage {
             SolveStage::Warm => &mut self.warm,
             SolveStage::Centred => &mut self.centred,
             SolveStage::YawHeld => &mut self.yaw_held,
+            SolveStage::OtherFlanges => &mut self.other_flanges,
             SolveStage::Continuation => &mut self.continuation,
             SolveStage::Settling => &mut self.settling,
         };
@@ -340,23 +340,23 @@ impl ConvergedByStage {
             warm: self.warm.saturating_add(other.warm),
             centred: self.centred.saturating_add(other.centred),
             yaw_held: self.yaw_held.saturating_add(other.yaw_held),
+            other_flanges: self.other_flanges.saturating_add(other.other_flanges),
             continuation: self.continuation.saturating_add(other.continuation),
             settling: self.settling.saturating_add(other.settling),
         }
     }
 
-    /// (what the stage started from, count), in the order the solve tries them.
-    pub fn entries(&self) -> [(&'static str, u64); 5] {
+    /// (what the stage started from, count), in the order of [`SolveStage`]'s variants.
+    pub fn entries(&self) -> [(&'static str, u64); 6] {
         [
-            ("the previous state's equilibrium (warm start)", self.warm),
-            ("the centred vehicle", self.centred),
-            ("the centred vehicle, wheelset yaws first", self.yaw_held),
-            (
-                "a gentler curve (curvature continuation)",
-                self.continuation,
-            ),
-            ("a time-domain run into the curve", self.settling),
+            (SolveStage::Warm, self.warm),
+            (SolveStage::OtherFlanges, self.other_flanges),
+            (SolveStage::Centred, self.centred),
+            (SolveStage::YawHeld, self.yaw_held),
+            (SolveStage::Continuation, self.continuation),
+            (SolveStage::Settling, self.settling),
         ]
+        .map(|(stage, count)| (stage.start(), count))
     }
 
     pub fn total(&self) -> u64 {

@@ -46,14 +46,12 @@ use crate::wear::{StepStrategy, WearLoad};
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct SolveCounts {
     pub evaluations: u64,
-    /// Solves that stalled and took the previous state's loads of their cell.
+    /// Solves that failed from every start and took the previous state's loads of their cell.
     pub reused: u64,
     /// Wide-curve cells without an equilibrium, taken as unworn.
     pub dropped: u64,
     /// Largest equilibrium residual accepted.
     pub worst_residual: f64,
-    /// Solves accepted above the strict tolerance (their best iterate taken).
-    pub accepted_stalls: u64,
     /// Solves that converged, by stage.
     pub converged: ConvergedByStage,
 }
@@ -174,7 +172,7 @@ pub struct WheelTrajectory<'a> {
     /// The state no longer changes (no wear in any cell).
     pub stationary: bool,
     pub evaluations: u64,
-    /// Solves that stalled and took the previous state's loads of their cell.
+    /// Solves that failed from every start and took the previous state's loads of their cell.
     pub reused: u64,
     /// Wide-curve cells without an equilibrium, taken as unworn.
     pub dropped: u64,
@@ -189,9 +187,13 @@ struct WheelProfiles<'p> {
     geometry: &'p [Profile],
 }
 
-/// Loads of one cell: a Newton solve warm-started from the cell's previous equilibrium; if
-/// it stalls, the cell's loads of the previous state (profiles one step apart). On the first
-/// state: a solve from the centred vehicle, then with the settling run.
+/// Loads of one cell: a Newton solve warm-started from the cell's previous equilibrium, then
+/// from the other flanges and from the centred vehicle; if all stall, the solve fails and the
+/// cell takes its loads of the previous state (profiles one step apart), counted in
+/// `reused`. On the first state: a solve from the centred vehicle, then from a gentler
+/// curve, then with the settling run. (Settling after every failed warm start converges on
+/// most of them but took the default forecast from 74 s to 3 min 37 s, so it is kept for the
+/// first state.)
 fn cell_loads(
     core: &mut LoadCore,
     wheels: WheelProfiles,
@@ -512,7 +514,6 @@ impl<'a> WheelTrajectory<'a> {
             reused: self.reused,
             dropped: self.dropped,
             worst_residual: self.core.worst_residual(),
-            accepted_stalls: self.core.accepted_stalls(),
             converged: self.core.converged(),
         }
     }
@@ -866,7 +867,6 @@ impl<'a> RailTrajectory<'a> {
                 .iter()
                 .map(|t| t.core.worst_residual())
                 .fold(0.0, f64::max),
-            accepted_stalls: self.traffic.iter().map(|t| t.core.accepted_stalls()).sum(),
             converged: self
                 .traffic
                 .iter()

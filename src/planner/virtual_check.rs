@@ -262,8 +262,8 @@ pub struct WearCheckReport {
     /// Steady-curving solves run (situations × friction states × vehicle types).
     pub solves: usize,
     pub failures: Vec<SolveFailure>,
-    /// Largest equilibrium residual accepted by a solve (over the vehicle weight; at most
-    /// [`crate::planner::quasi_static::ACCEPTED_RESIDUAL`]).
+    /// Largest equilibrium residual of a solve (over the vehicle weight; below
+    /// [`crate::vehicle::curving::RESIDUAL_TOLERANCE`]).
     pub worst_residual: f64,
     /// Rails the virtual track ran on.
     pub virtual_rails: String,

@@ -418,15 +418,11 @@ fn cache_section(s: &mut String, f: &Forecast) {
     }
     let _ = writeln!(
         s,
-        "- {} ({} %) stalled above the strict tolerance {:e} and took \
-         their best iterate (residual below {:e} of the vehicle weight);\n- {} ({} %) \
-         stalled above that on a warm start and reused their cell's loads of the previous \
+        "- 0 stalls accepted: a solve converges below the strict tolerance or fails;\n- {} \
+         ({} %) failed from every start (the previous state's equilibrium, the other \
+         flanges, the centred vehicle) and reused their cell's loads of the previous \
          state;\n- {} wide-curve cells (R ≥ {} m) found no equilibrium and were taken as \
-         unworn;\n- largest equilibrium residual accepted: {} of the vehicle weight.\n",
-        c.accepted_stalls,
-        share(c.accepted_stalls),
-        crate::vehicle::curving::RESIDUAL_TOLERANCE,
-        crate::planner::quasi_static::ACCEPTED_RESIDUAL,
+         unworn;\n- largest equilibrium residual: {} of the vehicle weight.\n",
         c.reused_solves,
         share(c.reused_solves),
         c.unworn_cells,

@@ -21,27 +21,30 @@
 //!   wheel's load acts at the centre of its points' vertical forces
 //!   ([`super::wheel_forces::ContactSolver::prepare`]). (Before, the residual jumped by up
 //!   to 2.5 % of the weight within 2 µm at table nodes, and no method could converge there.)
-//!   The stalls that remain (about one solve in eight on the default forecast, residuals
-//!   1e-3–5e-3 of the weight, on the Sirio's independently rotating wheels approaching
-//!   two-point contact) are on a smooth residual whose norm has a local minimum that is not a
-//!   root; a cold restart, pseudo-transient continuation and moving the wheelset along its
-//!   unbalanced force were tried and did not reach the tolerance there.
-//! * Every solve that returns a state says how ([`SolveOutcome`]): converged in one of the
-//!   stages ([`SolveStage`]), or a stall whose best iterate the caller accepted.
+//! * Where Newton stalls on this continuous residual (about one solve in eight on the default
+//!   forecast, at 1e-3–5e-3 of the weight, on the Sirio's independently rotating wheelsets
+//!   on curves of R ≈ 2100 m), the norm has a local minimum that is not a root: the branch a
+//!   warm start followed has ended as the profiles wore, and the vehicle run into the curve
+//!   settles on another (in every stall examined, some or all wheelsets against the other
+//!   flanges), from which Newton converges. A cold restart, pseudo-transient continuation
+//!   and moving the wheelset along its unbalanced force do not leave that basin.
+//! * A stall is never a solution: every solve that returns a state converged, and says from
+//!   which start ([`SolveStage`]); one whose starts all stall returns the last stall's error.
 //! * Trial points with a wheel past its steepest flange point are rejected in the line search,
 //!   so that the solution stays on the physical (rising) branch of the flange.
-//! * A warm start (the equilibrium of a nearby state) that stalls above the caller's
-//!   acceptance is restarted cold, from the centred vehicle, before any other fallback.
-//! * Newton starts in two stages: the bodies with the wheelsets held centred (stiff
-//!   articulations of long vehicles and the chord offsets settle in a few iterations), then
-//!   everything; if the second fails, the wheelset yaws are solved with their lateral
-//!   positions still held before everything is freed again. If that fails (on a tight curve the centred vehicle can unload a wheel or sit too far from the
-//!   flange contact), the curve of half the curvature and cant is solved first and its
-//!   equilibrium is the start (continuation, up to three halvings). If Newton still does not
-//!   converge — the equilibrium of a wheel can sit on the steep step of the contact forces
-//!   at the centred two-point contact of S1002 on UIC60 — the vehicle is run in the time
-//!   domain into the curve through a transition until it settles, and Newton restarts from
-//!   there.
+//! * The starts, in the order of [`Attempt::plan`]: after a warm start (the equilibrium of a
+//!   nearby state), the same positions with every wheelset mirrored to the other flanges,
+//!   then the cold start. From cold, Newton starts in two stages: the bodies with the
+//!   wheelsets held centred (stiff articulations of long vehicles and the chord offsets
+//!   settle in a few iterations), then everything; if the second fails, the wheelset yaws are
+//!   solved with their lateral positions still held before everything is freed again. If
+//!   that fails (on a tight curve the centred vehicle can unload a wheel or sit too far from
+//!   the flange contact), the curve of half the curvature and cant is solved first and its
+//!   equilibrium is the start (continuation, up to three halvings). Last, when the caller
+//!   allows it, the vehicle is run in the time domain into the curve through a transition
+//!   until it settles, and Newton restarts from there (0.5 s to 100 s of computing on the
+//!   default forecast's trams: the explicit integration is held to the stability limit of
+//!   the creep-damped wheelset modes, λ ≈ 2f/(mV), at 5–13 m/s).
 //!
 //! Signs of the outputs: lateral displacement, attack angle and Y are positive towards the
 //! **outside of the curve** (the attack angle: the wheelset's front turned outwards).
@@ -84,6 +87,13 @@ const ARC_MARGIN_M: f64 = 10.0;
 /// the transition into it (m).
 const SETTLING_DISTANCE_M: f64 = 200.0;
 const SETTLING_TRANSITION_M: f64 = 100.0;
+/// Integration steps a settling run may take before it counts as failed: 20 000. Measured on
+/// the default forecast's Sirio runs (settling after every failed warm start, 98 runs): the
+/// runs that settled took 7 500–19 900 steps (median 9 500, 0.5–1 s of computing), the
+/// explicit steps held to the stability limit of the creep-damped wheelset modes
+/// (λ ≈ 2f/(mV)); at 5–7 m/s on worn profiles a run needs several times more (up to 100 s
+/// of computing without a budget). The budget keeps a settling run below ≈ 8 s.
+const SETTLING_MAX_STEPS: u64 = 20_000;
 /// Halvings of the curvature tried for a continuation start before the settling run: three
 /// (down to an eighth of the curvature, where the centred vehicle is close to equilibrium
 /// on every bundled curve).
@@ -99,21 +109,67 @@ pub enum SolveStage {
     Centred,
     /// From the centred vehicle with the wheelset yaws solved before their lateral positions.
     YawHeld,
+    /// From the warm start's positions with every wheelset moved across the track centre to
+    /// the mirror image of its lateral position ([`Attempt::OtherFlanges`]).
+    OtherFlanges,
     /// From the equilibrium of the curve of half (a quarter, an eighth of) the curvature.
     Continuation,
     /// From the end of a time-domain run into the curve.
     Settling,
 }
 
-/// How a steady-curving solve ended, when it returned a state.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum SolveOutcome {
-    /// The residual fell below [`RESIDUAL_TOLERANCE`] in that stage.
-    Converged(SolveStage),
-    /// Every stage stalled above the tolerance and the best iterate, below the caller's
-    /// acceptance residual, was taken (its residual is the solution's `residual`).
-    AcceptedStall,
+impl SolveStage {
+    /// What the stage's Newton iteration started from, in words.
+    pub fn start(&self) -> &'static str {
+        match self {
+            SolveStage::Warm => "the previous state's equilibrium (warm start)",
+            SolveStage::Centred => "the centred vehicle",
+            SolveStage::YawHeld => "the centred vehicle, wheelset yaws first",
+            SolveStage::OtherFlanges => {
+                "the previous state with the wheelsets on the other flanges"
+            }
+            SolveStage::Continuation => "a gentler curve (curvature continuation)",
+            SolveStage::Settling => "a time-domain run into the curve",
+        }
+    }
+}
+
+/// One way of starting Newton, tried in the order of [`Attempt::plan`] until one converges.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Attempt {
+    /// From the warm start's positions with its Jacobian.
+    Warm,
+    /// From the centred vehicle, staged ([`SolveStage::Centred`], then [`SolveStage::YawHeld`]).
+    Cold,
+    /// From the warm start with every wheelset's lateral position mirrored about the track
+    /// centre: the other flanges' branch. Independently rotating wheelsets have no
+    /// longitudinal creep to steer them, and on wide curves they can rest against either
+    /// flange; as the profiles wear, the branch a trajectory followed can end (a fold: Newton
+    /// stalls at 2–5e-3 of the weight where the residual's norm has a local minimum that is
+    /// not a root), and the vehicle run into the curve then settles against the other
+    /// flanges (measured on the default forecast's Sirio cells of R ≈ 2100 m). One Newton
+    /// solve from the mirrored positions finds that branch at a fraction of the settling
+    /// run's cost (0.5–34 s there).
+    OtherFlanges,
+    /// From the equilibrium of a gentler curve.
+    Continuation,
+    /// From the end of a time-domain run into the curve.
+    Settling,
+}
+
+impl Attempt {
+    /// The attempts of a solve, cheapest first: one Newton solve each for the warm start, its
+    /// mirror and the staged cold start, a few for the continuation, a time-domain run for
+    /// the settling.
+    fn plan(warm: bool, allow_settling: bool) -> &'static [Attempt] {
+        use Attempt::*;
+        match (warm, allow_settling) {
+            (true, true) => &[Warm, OtherFlanges, Cold, Settling],
+            (true, false) => &[Warm, OtherFlanges, Cold],
+            (false, true) => &[Cold, Continuation, Settling],
+            (false, false) => &[Cold, Continuation],
+        }
+    }
 }
 
 /// A circular curve at a speed.
@@ -183,7 +239,8 @@ pub struct CurvingSolution {
     #[serde(skip)]
     pub residual: f64,
     /// How the solve ended.
-    pub outcome: SolveOutcome,
+    /// The start from which Newton converged.
+    pub stage: SolveStage,
     /// Newton's (Broyden-updated) Jacobian at the solution: with `positions`, a warm start
     /// for a nearby state ([`WarmStart`]).
     #[serde(skip)]
@@ -245,29 +302,26 @@ pub fn arc_track(
 }
 
 /// Solves the steady state of `model` on the curve: staged Newton from the centred
-/// vehicle, then, if that fails, Newton from the end of a time-domain run into the curve.
+/// vehicle, then, if that fails, from a gentler curve's equilibrium and from the end of a
+/// time-domain run into the curve ([`Attempt::plan`]).
 pub fn steady_curving(
     model: &VehicleModel,
     contacts: &VehicleContacts,
     case: &CurvingCase,
     settings: &DynamicsSettings,
 ) -> Result<CurvingSolution, DynamicsError> {
-    // No residual is below 0: only a converged solve is accepted.
-    steady_curving_within(model, contacts, case, settings, 0.0, true, None)
+    steady_curving_from(model, contacts, case, settings, true, None)
 }
 
-/// As [`steady_curving`], but when Newton stalls (non-smooth contact: a flange contact
-/// switching on and off between iterates) the best iterate is accepted if its residual is
-/// below `accept` (largest generalised-force imbalance over the vehicle weight); without
-/// `allow_settling` the time-domain settling run that [`steady_curving`] falls back on last
-/// is skipped (and, after a warm start, the continuation from the centred vehicle too); `start` (positions of a nearby equilibrium) replaces the staged start from the
-/// centred vehicle. The solution's `residual` is the one reached.
-pub fn steady_curving_within(
+/// As [`steady_curving`] from `start` (the equilibrium of a nearby state) when given, and
+/// without the time-domain settling run unless `allow_settling`: the starts of
+/// [`Attempt::plan`] are tried in turn until Newton converges to [`RESIDUAL_TOLERANCE`]; when
+/// none does, the error of the last (a stall is never accepted as a solution).
+pub fn steady_curving_from(
     model: &VehicleModel,
     contacts: &VehicleContacts,
     case: &CurvingCase,
     settings: &DynamicsSettings,
-    accept: f64,
     allow_settling: bool,
     start: Option<&WarmStart>,
 ) -> Result<CurvingSolution, DynamicsError> {
@@ -279,59 +333,63 @@ pub fn steady_curving_within(
     let mut solver = Newton::new(model, contacts, &track, settings.clone(), station)?;
     let n = solver.system.layout.positions;
     let warm = start.filter(|w| w.positions.len() == n);
-    let first = match warm {
-        // A warm start (the equilibrium of a nearby state): the full solve directly.
-        Some(warm) => {
-            solver.initial_jacobian = warm.jacobian.clone().filter(|j| j.nrows() == n);
-            solver
-                .solve(warm.positions.clone())
-                .map(|q| (q, SolveStage::Warm))
-        }
-        None => solver.solve_staged(DVector::zeros(n)),
-    };
-    let close = |solver: &Newton| solver.best.as_ref().is_some_and(|(b, _)| *b < accept);
-    let strict = match first {
-        Ok(found) => Ok(found),
-        // A stalled Newton close enough: accept it without the (costly) fallbacks.
-        Err(e) if close(&solver) => Err(e),
-        // A warm start that stalls farther out: a cold restart from the centred vehicle
-        // (which keeps the best iterate seen so far).
-        Err(_) if warm.is_some() => {
-            let best = solver.best.take();
-            let cold = solver.solve_staged(DVector::zeros(n));
-            solver.keep_better(best);
-            cold
-        }
-        Err(e) => Err(e),
-    };
-    let strict = match strict {
-        Ok(found) => Ok(found),
-        Err(e) if close(&solver) => Err(e),
-        Err(e) if warm.is_some() && !allow_settling => Err(e),
-        Err(e) => {
-            let halvings = CONTINUATION_HALVINGS;
-            match continuation_start(model, contacts, case, &settings, halvings)
-                .map(|q| solver.solve(q))
-            {
-                Some(Ok(q)) => Ok((q, SolveStage::Continuation)),
-                _ if !allow_settling => Err(e),
-                _ => {
-                    let settled = settle(model, contacts, case, &settings)?;
-                    solver.solve(settled).map(|q| (q, SolveStage::Settling))
-                }
+    let mut last_error = None;
+    for &attempt in Attempt::plan(warm.is_some(), allow_settling) {
+        // Each start's Levenberg–Marquardt begins from its own best iterate.
+        solver.best = None;
+        let found = match attempt {
+            Attempt::Warm => warm.map(|warm| {
+                solver.initial_jacobian = warm.jacobian.clone().filter(|j| j.nrows() == n);
+                solver
+                    .solve(warm.positions.clone())
+                    .map(|q| (q, SolveStage::Warm))
+            }),
+            Attempt::OtherFlanges => warm.map(|warm| {
+                let mirrored = other_flanges(model, &solver.system.layout, &warm.positions);
+                solver
+                    .solve(mirrored)
+                    .map(|q| (q, SolveStage::OtherFlanges))
+            }),
+            Attempt::Cold => Some(solver.solve_staged(DVector::zeros(n))),
+            Attempt::Continuation => {
+                continuation_start(model, contacts, case, &settings, CONTINUATION_HALVINGS)
+                    .map(|q| solver.solve(q).map(|q| (q, SolveStage::Continuation)))
             }
+            Attempt::Settling => Some(
+                settle(model, contacts, case, &settings)
+                    .and_then(|q| solver.solve(q))
+                    .map(|q| (q, SolveStage::Settling)),
+            ),
+        };
+        match found {
+            Some(Ok((q, stage))) => {
+                let residual = solver.residual_norm;
+                let mut solution = solver.solution(case, q, residual, stage)?;
+                solution.jacobian = solver.last_jacobian.take();
+                return Ok(solution);
+            }
+            Some(Err(e)) => last_error = Some(e),
+            None => {}
         }
-    };
-    let (q, norm, outcome) = match strict {
-        Ok((q, stage)) => (q, solver.residual_norm, SolveOutcome::Converged(stage)),
-        Err(e) => match solver.best.take() {
-            Some((norm, q)) if norm < accept => (q, norm, SolveOutcome::AcceptedStall),
-            _ => return Err(e),
-        },
-    };
-    let mut solution = solver.solution(case, q, norm, outcome)?;
-    solution.jacobian = solver.last_jacobian.take();
-    Ok(solution)
+    }
+    Err(last_error.unwrap_or(DynamicsError::NoEquilibrium {
+        iterations: 0,
+        residual: f64::INFINITY,
+    }))
+}
+
+/// `positions` with every wheelset's lateral position mirrored about its track centre line.
+fn other_flanges(
+    model: &VehicleModel,
+    layout: &super::system::Layout,
+    positions: &DVector<f64>,
+) -> DVector<f64> {
+    let mut q = positions.clone();
+    for w in &model.wheelsets {
+        let i = layout.body_start[w.body];
+        q[i] = -q[i];
+    }
+    q
 }
 
 /// The equilibrium on a curve of half the curvature and cant (recursively, up to `halvings`
@@ -403,6 +461,7 @@ fn settle(
     let options = RunOptions {
         output_step_m: 10.0,
         record_contacts: false,
+        max_steps: Some(SETTLING_MAX_STEPS),
         ..Default::default()
     };
     let result = run(model, contacts, &track, settings, &options)?;
@@ -838,14 +897,14 @@ impl<'a> Newton<'a> {
         Ok(())
     }
 
-    /// The outputs at the solved positions, reached with scaled residual `residual` as
-    /// `outcome` says.
+    /// The outputs at the solved positions, reached with scaled residual `residual` from the
+    /// start `stage`.
     fn solution(
         &mut self,
         case: &CurvingCase,
         q: DVector<f64>,
         residual: f64,
-        outcome: SolveOutcome,
+        stage: SolveStage,
     ) -> Result<CurvingSolution, DynamicsError> {
         let n = q.len();
         let mut r = DVector::zeros(n);
@@ -894,7 +953,7 @@ impl<'a> Newton<'a> {
             positions: q,
             iterations: self.iterations,
             residual,
-            outcome,
+            stage,
             body_centripetal_n: body_centripetal,
             wheel_lateral_n: wheel_lateral,
             jacobian: None,

@@ -107,6 +107,8 @@ pub enum DynamicsError {
     Section(String),
     #[error("steady curving did not converge after {iterations} iterations (residual {residual:.3e} of the weight scale)")]
     NoEquilibrium { iterations: usize, residual: f64 },
+    #[error("the time-domain run stopped after its budget of {steps} integration steps, {distance_m:.1} m into the section")]
+    StepBudget { steps: u64, distance_m: f64 },
 }
 
 impl DynamicsError {

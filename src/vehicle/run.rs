@@ -56,6 +56,9 @@ pub struct RunOptions {
     /// rad for positions (1 µm at the default 1e-4, a hundredth of the contact tables' step)
     /// and rtol in m/s or rad/s for rates.
     pub rtol: f64,
+    /// Largest number of accepted integration steps; `None`: no limit. A run that needs more
+    /// stops with [`DynamicsError::StepBudget`].
+    pub max_steps: Option<u64>,
 }
 
 impl Default for RunOptions {
@@ -70,6 +73,7 @@ impl Default for RunOptions {
             initial_state: None,
             flange_climb_limit_m: FLANGE_CLIMB_LIMIT_M,
             rtol: 1e-4,
+            max_steps: None,
         }
     }
 }
@@ -181,6 +185,7 @@ pub fn run(
         scratch_rate: DVector::zeros(state.len()),
     };
     let mut integrator = Bs32::new(state.len());
+    let mut steps: u64 = 0;
     // The initial state itself is an output.
     system.evaluate(0.0, &state, &mut recorder.scratch_rate)?;
     recorder.check(&system, from)?;
@@ -192,7 +197,16 @@ pub fn run(
         &mut state,
         t_end,
         &control,
-        |view, sys| recorder.observe(view, sys),
+        |view, sys| {
+            steps += 1;
+            match options.max_steps {
+                Some(max) if steps > max => Err(DynamicsError::StepBudget {
+                    steps: max,
+                    distance_m: sys.station(view.t1) - from,
+                }),
+                _ => recorder.observe(view, sys),
+            }
+        },
     );
     if let Err(e) = result {
         return Err(failure(e, &recorder, &system));
