@@ -8,13 +8,16 @@
 //! contact forces made continuous in the shift (blended point sets, load centre) 1.7 %
 //! (26.6 µm of 1.56 mm), when each run accepted two or three stalled solves. Since no stall
 //! is accepted (session 8) it is 3.9 % (61 µm of 1.58 mm, 24 µm after the first day): every
-//! solve but one per run converges to 1e-8 of the weight, and the one that fails from every
-//! start (its cell then reuses its previous loads) is not at mirrored cells in the two runs —
-//! a warm start near the fold of a branch converges on one side and not on the other, by
-//! round-off. Settling that cell instead (it converges there) leaves 3.9 %: the settled
-//! equilibrium is another branch than the one the mirrored cell's warm start follows. The
-//! bound asserted here is 5 %, a guard against a return of the old asymmetry (30 %); the
-//! issue's 1 % is not met.
+//! solve but one per run converges to 1e-8 of the weight. The one that fails from every start
+//! (stalled at 5e-2 of the weight; its cell then reuses its previous loads) is, in the
+//! all-left ring, the R 300 m cell that carries all three arcs, and in the mirrored ring the
+//! R −300 m cell of the middle arc alone, while that ring's R 300 m cell converges: the same
+//! solve, a round-off apart (the loads are summed in another order), fails in one run and
+//! converges in the other, and the reused loads cover three arcs in one run and one in the
+//! other. Settling the failed cell instead (it converges there) leaves 3.9 %: the settled
+//! equilibrium is another branch than the one the converging warm start follows. The bound
+//! asserted here is 5 %, a guard against a return of the old asymmetry (30 %); the issue's
+//! 1 % is not met.
 
 mod common;
 
