@@ -656,3 +656,36 @@ fn steady_curving_converges_on_the_hard_cases() {
         assert!(imbalance <= bound, "imbalance {imbalance} N > {bound} N");
     }
 }
+
+/// A run over its step budget stops with `StepBudget`, naming the budget and how far it got:
+/// the step is at most half a metre of travel (`vehicle::run::step_control`), so 50 steps
+/// cover at most 25 m of the 300 m straight that the unbounded run needs more steps for.
+#[test]
+fn a_run_over_its_step_budget_stops_with_a_named_error() {
+    use railwear::vehicle::DynamicsError;
+    let (model, contacts) = manchester();
+    let track = straight_track(&model, 300.0).unwrap();
+    let settings = DynamicsSettings::new(30.0, 0.3);
+    let options = |max_steps| RunOptions {
+        output_step_m: 1.0,
+        record_contacts: false,
+        max_steps,
+        ..Default::default()
+    };
+    let full = run(&model, &contacts, &track, &settings, &options(None)).unwrap();
+    assert!(
+        full.stats.accepted_steps > 50,
+        "{}",
+        full.stats.accepted_steps
+    );
+    match run(&model, &contacts, &track, &settings, &options(Some(50))) {
+        Err(DynamicsError::StepBudget { steps, distance_m }) => {
+            assert_eq!(steps, 50);
+            assert!(
+                distance_m > 0.0 && distance_m <= 25.0 + 1e-9,
+                "{distance_m}"
+            );
+        }
+        other => panic!("expected the step budget, got {:?}", other.map(|r| r.stats)),
+    }
+}

@@ -148,8 +148,9 @@ enum Attempt {
     /// stalls at 2–5e-3 of the weight where the residual's norm has a local minimum that is
     /// not a root), and the vehicle run into the curve then settles against the other
     /// flanges (measured on the default forecast's Sirio cells of R ≈ 2100 m). One Newton
-    /// solve from the mirrored positions finds that branch at a fraction of the settling
-    /// run's cost (0.5–34 s there).
+    /// solve from the mirrored positions costs a fraction of a settling run (0.5–100 s
+    /// there), but reaches that branch rarely: 13 of the ≈ 230 warm stalls of the default
+    /// forecast (a mirrored start often unloads a wheel, the bodies' roll not following).
     OtherFlanges,
     /// From the equilibrium of a gentler curve.
     Continuation,
@@ -238,7 +239,6 @@ pub struct CurvingSolution {
     pub iterations: usize,
     #[serde(skip)]
     pub residual: f64,
-    /// How the solve ended.
     /// The start from which Newton converged.
     pub stage: SolveStage,
     /// Newton's (Broyden-updated) Jacobian at the solution: with `positions`, a warm start
