@@ -10,7 +10,8 @@ use railwear::planner::partial::{read_partial, write_partial, PARTIAL_FILE_NAME}
 use railwear::planner::record::{
     CacheStats, ConvergedByStage, PlanLayout, PlanResult, ProfileGrid, RailInfo, RailMeasureRow,
     RailObservation, SampleFailure, SampleOutcome, SampleOutput, SampleRecord, SampledInputs,
-    TimeToLimitRow, TurningRow, VehicleInfo, WheelClassInfo, WheelMeasureRow, WheelObservation,
+    StepCounts, TimeToLimitRow, TurningRow, VehicleInfo, WheelClassInfo, WheelMeasureRow,
+    WheelObservation,
 };
 use railwear::planner::step_check::{MeasurePair, StepCheck};
 use railwear::planner::{merge_results, MergeError, Shard};
@@ -834,6 +835,12 @@ fn the_summary_counts_the_solves_by_outcome() {
             continuation: 4,
             settling: 1,
         },
+        wear_steps: StepCounts {
+            accepted: 40,
+            rejected: 9,
+            over_tolerance: 1,
+            largest_error_m: 2.5e-5,
+        },
     };
     let files = forecast_files(&result, "solve-counts");
     let summary = text(&files, "summary.md");
@@ -854,6 +861,17 @@ fn the_summary_counts_the_solves_by_outcome() {
     assert!(summary.contains("- 2 wide-curve cells"), "{summary}");
     assert!(
         summary.contains("3.2e-9 of the vehicle weight"),
+        "{summary}"
+    );
+    // The wear steps: taken, retried, taken above the tolerance, the largest estimate.
+    assert!(summary.contains("## Wear steps"), "{summary}");
+    assert!(
+        summary.contains("40 controlled wear steps") && summary.contains("9 tries were rejected"),
+        "{summary}"
+    );
+    assert!(
+        summary.contains("1 steps were taken after the last retry")
+            && summary.contains("largest estimate of a step taken 0.0250 mm"),
         "{summary}"
     );
 }

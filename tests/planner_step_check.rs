@@ -54,3 +54,42 @@ fn the_step_check_estimate_covers_the_coarse_error_at_the_observed_order() {
     // The rail measures are reported too (the most worn rail's side wear and worn area).
     assert_eq!(first.measures.len(), 3);
 }
+
+/// The ring with controlled steps at tolerance `tolerance_mm` (wheels and rails) and depth
+/// limits of 0.2 mm (four times the ring's own Euler step: the error control, not the
+/// limit, sizes the steps).
+fn controlled_ring(tolerance_mm: f64) -> Scenario {
+    let mut s = common::ring_scenario("step-check-controlled", 300.0);
+    s.planner.step = railwear::wear::StepStrategy::Controlled {
+        wheel_error_mm: tolerance_mm,
+        rail_error_mm: tolerance_mm,
+        wheel_depth_mm: 0.2,
+        rail_depth_mm: 0.2,
+        max_wheel_km: 100000.0,
+        max_rail_axle_passages: 1e6,
+    };
+    s
+}
+
+#[test]
+fn controlled_steps_converge_at_first_order_in_the_tolerance_on_the_ring() {
+    // Independent of the code's own estimate: the midpoint step's global error is second
+    // order in the step, and the step grows as the square root of the tolerance, so the
+    // error is of first order in the tolerance (the closed-form check is in
+    // tests/wear_drivers.rs). Three runs at τ, τ/2, τ/4 measure the order of the worst
+    // wheel's Sd; p ≥ 0.9 is asserted, the same bar as the Euler check above.
+    let runs = [0.016, 0.008, 0.004].map(|t| forecast(&controlled_ring(t)));
+    let first = StepCheck::compare(&runs[0], &runs[1]);
+    let second = StepCheck::compare(&runs[1], &runs[2]);
+    let (a, b) = (&first.measures[0], &second.measures[0]);
+    assert_eq!(a.what, b.what, "the same worst position at every tolerance");
+    let order = ((a.coarse - a.fine).abs() / (b.coarse - b.fine).abs()).log2();
+    eprintln!(
+        "controlled Sd at tolerance 16, 8, 4 µm: {:.6} {:.6} {:.6} mm; observed order {order:.2}",
+        a.coarse * 1e3,
+        a.fine * 1e3,
+        b.fine * 1e3
+    );
+    assert!(order >= 0.9, "observed order {order}");
+    assert!(a.coarse_error() >= (a.coarse - b.fine).abs());
+}

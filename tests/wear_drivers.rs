@@ -14,8 +14,8 @@ use railwear::wear::patch::{
 };
 use railwear::wear::step::StepStrategy;
 use railwear::wear::{
-    evolve_combined, evolve_rail, EvolutionError, EvolutionSettings, PairLoads, Smoothing,
-    WearLoadProvider,
+    evolve_combined, evolve_rail, evolve_wheel, EvolutionError, EvolutionSettings, PairLoads,
+    Smoothing, WearLoadProvider,
 };
 
 fn patch(t_gamma: f64, angle: f64) -> GlobalPatch {
@@ -260,6 +260,166 @@ fn combined_evolution_averages_the_rail_load_over_the_wheel_life() {
         "rail depth {} mm",
         centre / MM
     );
+}
+
+/// A wheel band at y = −10 mm whose rate falls as the band wears (a conforming contact):
+/// dw/dx = r₀·exp(−w/w₀), w the wheel's radius loss at the band. Closed form:
+/// w(x) = w₀·ln(1 + r₀x/w₀). Counts its load evaluations.
+struct SelfLimitingBand {
+    new_wheel: Profile,
+    evaluations: usize,
+}
+
+/// r₀ (m per metre run) and w₀ (m) of [`SelfLimitingBand`]: 1 mm per 1000 km new, falling
+/// e-fold every 0.5 mm worn.
+const BAND_RATE: f64 = 1e-9;
+const BAND_SCALE_M: f64 = 0.5e-3;
+
+fn radius_at_band(p: &Profile) -> f64 {
+    let s = p.crossings_at_y(-0.010);
+    p.point_at(s[s.len() - 1]).y
+}
+
+impl WearLoadProvider for SelfLimitingBand {
+    fn loads(&mut self, wheel: &Profile, rail: &Profile) -> Result<PairLoads, EvolutionError> {
+        self.evaluations += 1;
+        let worn = radius_at_band(wheel) - radius_at_band(&self.new_wheel);
+        let rate = BAND_RATE * (-worn / BAND_SCALE_M).exp();
+        let band = |p: &Profile, rate: f64, basis| WearLoad {
+            basis,
+            depth: p
+                .points()
+                .iter()
+                .map(|q| rate * (-((q.x + 0.010) / 0.006).powi(2)).exp())
+                .collect(),
+            lost: 0.0,
+        };
+        Ok(PairLoads {
+            wheel: band(wheel, rate, LoadBasis::PerMetreRun),
+            rail: band(rail, 0.0, LoadBasis::PerAxlePassage),
+        })
+    }
+}
+
+/// The band's radius loss after 3000 km with `step`, and the load evaluations it took.
+fn self_limiting_run(step: StepStrategy) -> (f64, usize) {
+    let wheel = s1002(DEFAULT_SPACING_M).unwrap();
+    let rail = uic60(RailInclination::OneIn40, DEFAULT_SPACING_M).unwrap();
+    let mut provider = SelfLimitingBand {
+        new_wheel: wheel.clone(),
+        evaluations: 0,
+    };
+    let settings = EvolutionSettings {
+        step,
+        smoothing: Smoothing::None,
+        ..Default::default()
+    };
+    let out = evolve_wheel(&mut provider, &wheel, &rail, 3000e3, &settings).unwrap();
+    let last = &out.last().unwrap().profile;
+    (
+        radius_at_band(last) - radius_at_band(&wheel),
+        provider.evaluations,
+    )
+}
+
+fn controlled(wheel_error_mm: f64) -> StepStrategy {
+    StepStrategy::Controlled {
+        wheel_error_mm,
+        rail_error_mm: wheel_error_mm,
+        wheel_depth_mm: 1.0,
+        rail_depth_mm: 1.0,
+        max_wheel_km: 3000.0,
+        max_rail_axle_passages: 1e6,
+    }
+}
+
+#[test]
+fn controlled_steps_converge_to_the_closed_form_at_first_order_in_the_tolerance() {
+    // Independent reference: w(x) = w₀ ln(1 + r₀x/w₀) = 0.5 mm × ln 7 = 0.97296 mm at
+    // 3000 km. The radius is read at y = −10 mm on S1002's tread, whose slope (≈ 1:40)
+    // makes the vertical loss 1/cos θ ≈ 1.0003 times the depth removed along the normal:
+    // a 0.3 µm floor below which no step can converge (the 0.5 µm margins below).
+    let exact = BAND_SCALE_M * (1.0 + BAND_RATE * 3000e3 / BAND_SCALE_M).ln();
+    let error = |step| {
+        let (w, n) = self_limiting_run(step);
+        ((w - exact).abs(), n)
+    };
+    let (coarse, n_coarse) = error(controlled(0.004));
+    let (fine, n_fine) = error(controlled(0.001));
+    eprintln!(
+        "closed form {:.5} mm: controlled error {:.3} µm ({n_coarse} loads) with 4 µm, \
+         {:.3} µm ({n_fine} loads) with 1 µm",
+        exact / MM,
+        coarse * 1e6,
+        fine * 1e6
+    );
+    // The midpoint step's error is second order in the step and the step grows as the
+    // square root of the tolerance, so a quarter of the tolerance should give a quarter of
+    // the error: asserted as at least half an order (÷ 2), with the floor.
+    assert!(
+        fine <= coarse / 2.0 + 0.5e-6,
+        "error {:.2} µm with tolerance 4 µm ({n_coarse} loads), {:.2} µm with 1 µm \
+         ({n_fine} loads)",
+        coarse * 1e6,
+        fine * 1e6
+    );
+    // The tolerance bounds the Euler step's local error per step; the midpoint step taken is
+    // more accurate, so the global error stays below tolerance × steps (steps ≈ loads / 2).
+    assert!(
+        coarse <= 0.004 * MM * n_coarse as f64 / 2.0 + 0.5e-6,
+        "error {:.2} µm over {n_coarse} loads",
+        coarse * 1e6
+    );
+    // Against Euler steps (the adaptive strategy) with as many load evaluations: the
+    // midpoint steps are at least twice as accurate for the same cost.
+    let euler_depth_mm = exact / MM / n_fine as f64;
+    let (euler, n_euler) = error(StepStrategy::Adaptive {
+        wheel_depth_mm: euler_depth_mm,
+        rail_depth_mm: euler_depth_mm,
+        max_wheel_km: 3000.0,
+        max_rail_axle_passages: 1e6,
+    });
+    eprintln!("Euler error {:.3} µm ({n_euler} loads)", euler * 1e6);
+    assert!(
+        n_euler >= n_fine && fine <= euler / 2.0,
+        "controlled {:.2} µm ({n_fine} loads), Euler {:.2} µm ({n_euler} loads)",
+        fine * 1e6,
+        euler * 1e6
+    );
+}
+
+#[test]
+fn a_step_whose_estimate_grows_with_h_squared_is_proposed_at_the_tolerance() {
+    // Closed form: an estimate e = c·h² meets tolerance τ at h* = (τ/c)^½; the proposal is
+    // 0.9 h* (the safety factor) unless the growth bound (×2) or shrink bound (×¼) binds.
+    use railwear::wear::step_control::{decide, StepDecision};
+    let c: f64 = 4.0e-9;
+    let tolerance: f64 = 1e-5;
+    let h_star = (tolerance / c).sqrt();
+    for h in [0.6 * h_star, 1.3 * h_star, 3.0 * h_star] {
+        let proposal = match decide(h, c * h * h, tolerance, 0) {
+            StepDecision::Accept { next_step, .. } => next_step,
+            StepDecision::Retry { step } => step,
+        };
+        let expected = (0.9 * h_star).clamp(0.25 * h, 2.0 * h);
+        assert!(
+            (proposal - expected).abs() < 1e-12 * h_star,
+            "h {h}: {proposal}"
+        );
+    }
+    // Above the tolerance a step is retried; after six retries it is taken and flagged.
+    let h = 3.0 * h_star;
+    assert!(matches!(
+        decide(h, c * h * h, tolerance, 0),
+        StepDecision::Retry { .. }
+    ));
+    assert!(matches!(
+        decide(h, c * h * h, tolerance, 6),
+        StepDecision::Accept {
+            over_tolerance: true,
+            ..
+        }
+    ));
 }
 
 #[test]

@@ -30,7 +30,7 @@ use crate::planner::prewarm::prewarm;
 use crate::planner::quasi_static::{models_at_payload_states, CurveCase, QuasiStaticCore};
 use crate::planner::record::{
     CacheStats, ConvergedByStage, PlanLayout, PlanResult, ProfileGrid, RailInfo, SampleRecord,
-    VehicleInfo, WheelClassInfo,
+    StepCounts, VehicleInfo, WheelClassInfo,
 };
 use crate::planner::sample::{
     draw_load_state, other_traffic_tracks, run_sample, SampleContext, Trajectories,
@@ -1038,12 +1038,14 @@ fn cache_stats(t: &Trajectories, scenario: &Scenario, records: &[SampleRecord]) 
     let mut worst_residual: f64 = 0.0;
     let (mut reused_solves, mut unworn_cells) = (0, 0);
     let mut converged = ConvergedByStage::default();
+    let mut wear_steps = StepCounts::default();
     for (f, c) in wheel_counts.chain(rail_counts) {
         per_state[f] += c.evaluations;
         worst_residual = worst_residual.max(c.worst_residual);
         reused_solves += c.reused;
         unworn_cells += c.dropped;
         converged = converged.merged(&c.converged);
+        wear_steps = wear_steps.merged(&c.steps);
     }
     let computed: u64 = per_state.iter().sum();
     let requests: u64 = records
@@ -1057,6 +1059,7 @@ fn cache_stats(t: &Trajectories, scenario: &Scenario, records: &[SampleRecord]) 
         reused_solves,
         unworn_cells,
         converged,
+        wear_steps,
     }
 }
 

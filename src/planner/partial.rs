@@ -336,6 +336,7 @@ pub fn merge_results(parts: Vec<PlanResult>) -> Result<PlanResult, MergeError> {
             .unworn_cells
             .saturating_add(part.cache.unworn_cells);
         merged.cache.converged = merged.cache.converged.merged(&part.cache.converged);
+        merged.cache.wear_steps = merged.cache.wear_steps.merged(&part.cache.wear_steps);
         merged.wall_seconds += part.wall_seconds;
         merged.records.extend(part.records);
     }

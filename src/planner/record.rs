@@ -306,6 +306,33 @@ pub struct CacheStats {
     /// Solves that converged, by the stage that got there.
     #[serde(default)]
     pub converged: ConvergedByStage,
+    /// What the wear steps of the reference trajectories did.
+    #[serde(default)]
+    pub wear_steps: StepCounts,
+}
+
+/// The wear steps of trajectories: taken, retried shorter by the step control, and taken
+/// with their error estimate above the tolerance (`StepStrategy::Controlled`; the other
+/// strategies only take steps).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct StepCounts {
+    pub accepted: u64,
+    pub rejected: u64,
+    pub over_tolerance: u64,
+    /// Largest error estimate of a step taken (m of depth; 0 without step control).
+    pub largest_error_m: f64,
+}
+
+impl StepCounts {
+    /// The sum of two tallies (saturating), the larger estimate.
+    pub fn merged(&self, other: &Self) -> Self {
+        Self {
+            accepted: self.accepted.saturating_add(other.accepted),
+            rejected: self.rejected.saturating_add(other.rejected),
+            over_tolerance: self.over_tolerance.saturating_add(other.over_tolerance),
+            largest_error_m: self.largest_error_m.max(other.largest_error_m),
+        }
+    }
 }
 
 /// Converged steady-curving solves counted by the stage whose Newton iteration reached the

@@ -34,11 +34,12 @@
 use crate::contact::ProfileId;
 use crate::planner::load_core::LoadCore;
 use crate::planner::quasi_static::{CellLoads, CurveCase};
-use crate::planner::record::{ConvergedByStage, ProfileGrid};
+use crate::planner::record::{ConvergedByStage, ProfileGrid, StepCounts};
 use crate::planner::settings::{StepDepth, WheelPositions};
 use crate::profile::measures::{radius_loss, rail_wear, wheel_measures};
 use crate::profile::{GeometryError, Profile};
 use crate::vehicle::setup::Rails;
+use crate::wear::step_control::{decide, measure_gap_m, StepDecision};
 use crate::wear::update::{sizing_load, update_profile, Smoothing, UpdateScratch};
 use crate::wear::{StepStrategy, WearLoad};
 
@@ -54,6 +55,8 @@ pub struct SolveCounts {
     pub worst_residual: f64,
     /// Solves that converged, by stage.
     pub converged: ConvergedByStage,
+    /// The trajectory's wear steps.
+    pub steps: StepCounts,
 }
 
 /// Maintenance measures of a wheel state, m.
@@ -178,6 +181,38 @@ pub struct WheelTrajectory<'a> {
     pub dropped: u64,
     last_good: Vec<Option<CellLoads>>,
     scratch: UpdateScratch,
+    stepping: Stepping,
+}
+
+/// A controlled trajectory's proposal for its next step and the tally of its steps.
+#[derive(Debug, Default, Clone, Copy)]
+struct Stepping {
+    proposed: Option<f64>,
+    counts: StepCounts,
+}
+
+impl Stepping {
+    /// The step to try first: the proposal, at most the strategy's cap.
+    fn first_try(&self, cap: f64) -> f64 {
+        self.proposed.map_or(cap, |p| p.min(cap))
+    }
+
+    fn taken(&mut self, error_m: f64, over_tolerance: bool) {
+        self.counts.accepted += 1;
+        self.counts.over_tolerance += u64::from(over_tolerance);
+        self.counts.largest_error_m = self.counts.largest_error_m.max(error_m);
+    }
+}
+
+/// The error estimate of a controlled step over the profiles of a state (m): the largest
+/// measure gap between its Euler and its midpoint profiles ([`measure_gap_m`]).
+fn state_error_m(start: &[Profile], euler: &[Profile], next: &[Profile]) -> Result<f64, String> {
+    let mut worst: f64 = 0.0;
+    for ((s, e), n) in start.iter().zip(euler).zip(next) {
+        let gap = measure_gap_m(s, e, n).map_err(|e| format!("step error estimate: {e}"))?;
+        worst = worst.max(gap);
+    }
+    Ok(worst)
 }
 
 /// A vehicle's current wheel profiles and those its contact tables were built on.
@@ -327,12 +362,12 @@ impl<'a> WheelTrajectory<'a> {
             dropped: 0,
             last_good,
             scratch: UpdateScratch::default(),
+            stepping: Stepping::default(),
         })
     }
 
-    /// Share-weighted wheel loads of the current state.
-    fn loads(&mut self) -> Result<Vec<WearLoad>, String> {
-        let wheels = &self.steps.last().expect("never empty").profiles;
+    /// Share-weighted wheel loads of the vehicle on `wheels`.
+    fn loads_at(&mut self, wheels: &[Profile]) -> Result<Vec<WearLoad>, String> {
         let mut total: Option<Vec<WearLoad>> = None;
         for (c, cell) in self.cells.iter().enumerate() {
             self.evaluations += 1;
@@ -389,35 +424,31 @@ impl<'a> WheelTrajectory<'a> {
             self.stationary = true;
             return Ok(());
         }
-        let loads = self.loads()?;
+        let start = self.steps.last().expect("never empty").profiles.clone();
+        if self.settings.step.wheel_error_m().is_some() {
+            self.use_geometry(&start);
+        }
+        let loads = self.loads_at(&start)?;
         if loads.iter().all(|l| l.max_depth() <= 0.0) {
             // No wear anywhere: the state stays as it is for any distance.
             self.stationary = true;
             return Ok(());
         }
-        let profiles = &self.steps.last().expect("never empty").profiles;
-        let Some((step_m, sizing)) =
-            next_step(&loads, profiles, &self.settings, StepStrategy::wheel_step_m)?
+        let Some((cap_m, sizing)) =
+            next_step(&loads, &start, &self.settings, StepStrategy::wheel_step_m)?
         else {
             self.stationary = true;
             return Ok(());
         };
+        let (step_m, profiles, sizing) = match self.settings.step.wheel_error_m() {
+            None => {
+                let (step_m, profiles) = self.update_wheels(&start, &loads, cap_m)?;
+                self.stepping.taken(0.0, false);
+                (step_m, profiles, sizing)
+            }
+            Some(tolerance_m) => self.controlled_step(&start, &loads, cap_m, tolerance_m)?,
+        };
         let last = self.steps.last().expect("never empty");
-        let (step_m, profiles) = update_halving_on_folds(
-            &last.profiles,
-            &loads,
-            step_m,
-            &self.settings.smoothing,
-            self.settings.wheel_nodes,
-            &mut self.scratch,
-        )
-        .map_err(|(w, e)| {
-            format!(
-                "wheel {} update at {:.0} km: {e}",
-                w + 1,
-                last.distance_m / 1e3
-            )
-        })?;
         let mut next = WheelStep {
             distance_m: last.distance_m + step_m,
             profiles: Vec::with_capacity(loads.len()),
@@ -459,17 +490,91 @@ impl<'a> WheelTrajectory<'a> {
         Ok(())
     }
 
+    /// The wheels updated from `start` by `loads` over `step_m` (halved on folds).
+    fn update_wheels(
+        &mut self,
+        start: &[Profile],
+        loads: &[WearLoad],
+        step_m: f64,
+    ) -> Result<(f64, Vec<Profile>), String> {
+        let at_m = self.steps.last().expect("never empty").distance_m;
+        update_halving_on_folds(
+            start,
+            loads,
+            step_m,
+            &self.settings.smoothing,
+            self.settings.wheel_nodes,
+            &mut self.scratch,
+        )
+        .map_err(|(w, e)| format!("wheel {} update at {:.0} km: {e}", w + 1, at_m / 1e3))
+    }
+
+    /// A controlled step from `start` with its loads (`StepStrategy::Controlled`, see
+    /// [`crate::wear::step_control`]): the step taken, the new profiles and the sizing loads
+    /// of the midpoint loads applied. Every state it evaluates, start and midpoint, gets
+    /// contact tables of its own profiles ([`Self::use_geometry`]): a table kept over a
+    /// drift, as Euler steps keep it, makes the start and midpoint loads agree by
+    /// construction and hides the state's effect on the contact from the estimate (measured
+    /// on the reproduction ring: the same Sd at every tolerance, 0.09 mm from the converged
+    /// Euler value).
+    fn controlled_step(
+        &mut self,
+        start: &[Profile],
+        loads: &[WearLoad],
+        cap_m: f64,
+        tolerance_m: f64,
+    ) -> Result<(f64, Vec<Profile>, Vec<WearLoad>), String> {
+        let mut step_m = self.stepping.first_try(cap_m);
+        let mut rejections = 0;
+        loop {
+            let (half_m, mid) = self.update_wheels(start, loads, 0.5 * step_m)?;
+            step_m = 2.0 * half_m;
+            self.use_geometry(&mid);
+            let mid_loads = self.loads_at(&mid)?;
+            let (taken_m, next) = self.update_wheels(start, &mid_loads, step_m)?;
+            let (_, euler) = self.update_wheels(start, loads, taken_m)?;
+            let error_m = state_error_m(start, &euler, &next)?;
+            match decide(taken_m, error_m, tolerance_m, rejections) {
+                StepDecision::Retry { step } => {
+                    rejections += 1;
+                    self.stepping.counts.rejected += 1;
+                    step_m = step;
+                }
+                StepDecision::Accept {
+                    next_step,
+                    over_tolerance,
+                } => {
+                    self.stepping.taken(error_m, over_tolerance);
+                    self.stepping.proposed = Some(next_step);
+                    let sizing = sizing_loads(&mid_loads, start, &self.settings)?;
+                    return Ok((taken_m, next, sizing));
+                }
+            }
+        }
+    }
+
+    /// Contact tables built on `profiles` for every wheelset (those of other profiles are
+    /// dropped), the drift reset.
+    fn use_geometry(&mut self, profiles: &[Profile]) {
+        if self.geometry.as_slice() == profiles {
+            return;
+        }
+        self.geometry = profiles.to_vec();
+        self.drift_m.iter_mut().for_each(|d| *d = 0.0);
+        let ids: Vec<ProfileId> = self.geometry.iter().map(ProfileId::of).collect();
+        self.core.retain_tables(&ids);
+    }
+
     /// Adds the step's peak depths to each wheel's drift and moves the geometry of every
     /// wheelset with a wheel past [`GEOMETRY_REFRESH_FRACTION`] of the depth limit to its
     /// current profiles; tables of profiles no longer used are dropped.
     fn refresh_geometry(&mut self, loads: &[WearLoad], step_m: f64, current: &[Profile]) {
-        let limit_m = match self.settings.step {
-            StepStrategy::Adaptive { wheel_depth_mm, .. } => {
-                GEOMETRY_REFRESH_FRACTION * wheel_depth_mm * 1e-3
-            }
-            // No depth limit to stay within: every step gets its own geometry.
-            StepStrategy::Constant { .. } => 0.0,
-        };
+        // Without a depth limit to stay within every step gets its own geometry.
+        let limit_m = self
+            .settings
+            .step
+            .wheel_depth_limit_m()
+            .map_or(0.0, |d| GEOMETRY_REFRESH_FRACTION * d);
         for (drift, load) in self.drift_m.iter_mut().zip(loads) {
             *drift += load.max_depth() * step_m;
         }
@@ -515,6 +620,7 @@ impl<'a> WheelTrajectory<'a> {
             dropped: self.dropped,
             worst_residual: self.core.worst_residual(),
             converged: self.core.converged(),
+            steps: self.stepping.counts,
         }
     }
 
@@ -688,6 +794,7 @@ pub struct RailTrajectory<'a> {
     pub dropped: u64,
     last_good: Vec<Option<CellLoads>>,
     scratch: UpdateScratch,
+    stepping: Stepping,
 }
 
 fn rail_state(profile: &Profile, initial: &Profile) -> Result<RailState, String> {
@@ -736,13 +843,16 @@ impl<'a> RailTrajectory<'a> {
             dropped: 0,
             last_good: Vec::new(),
             scratch: UpdateScratch::default(),
+            stepping: Stepping::default(),
         })
     }
 
-    fn loads(&mut self) -> Result<Option<[WearLoad; 2]>, String> {
-        let last = self.steps.last().expect("never empty");
+    /// Traffic-weighted loads of both rails in state `profiles`; `None` without traffic.
+    /// The traffic's contact tables hold the rails they were built on: the caller drops them
+    /// ([`Self::clear_tables`]) whenever the rails change.
+    fn loads_at(&mut self, profiles: &[Profile; 2]) -> Result<Option<[WearLoad; 2]>, String> {
         let rails = Rails {
-            profiles: last.profiles.clone(),
+            profiles: profiles.clone(),
             gauge_m: self.gauge_m,
             inclination: Rails::standard().inclination,
         };
@@ -800,18 +910,18 @@ impl<'a> RailTrajectory<'a> {
     }
 
     fn advance(&mut self) -> Result<(), String> {
+        let start = self.steps.last().expect("never empty").profiles.clone();
         let Some(loads) = self
-            .loads()?
+            .loads_at(&start)?
             .filter(|l| l.iter().any(|r| r.max_depth() > 0.0))
         else {
             // No traffic or no wear: the rails stay as they are.
             self.stationary = true;
             return Ok(());
         };
-        let profiles = &self.steps.last().expect("never empty").profiles;
-        let Some((step, _)) = next_step(
+        let Some((cap, _)) = next_step(
             &loads,
-            profiles,
+            &start,
             &self.settings,
             StepStrategy::rail_step_passages,
         )?
@@ -819,16 +929,15 @@ impl<'a> RailTrajectory<'a> {
             self.stationary = true;
             return Ok(());
         };
+        let (step, profiles) = match self.settings.step.rail_error_m() {
+            None => {
+                let taken = self.update_rails(&start, &loads, cap)?;
+                self.stepping.taken(0.0, false);
+                taken
+            }
+            Some(tolerance_m) => self.controlled_step(&start, &loads, cap, tolerance_m)?,
+        };
         let last = self.steps.last().expect("never empty");
-        let (step, profiles) = update_halving_on_folds(
-            &last.profiles,
-            &loads,
-            step,
-            &self.settings.smoothing,
-            self.settings.rail_nodes,
-            &mut self.scratch,
-        )
-        .map_err(|(_, e)| format!("rail update at {:.0} axle passages: {e}", last.passages))?;
         let profiles: [Profile; 2] = profiles
             .try_into()
             .map_err(|_| "a rail update returned other than two rails".to_string())?;
@@ -850,10 +959,79 @@ impl<'a> RailTrajectory<'a> {
             depths,
             measures,
         });
+        // Every rail state gets its own tables.
+        self.clear_tables();
+        Ok(())
+    }
+
+    /// Drops the traffic's contact tables (built on rails that just changed).
+    fn clear_tables(&mut self) {
         for t in &mut self.traffic {
             t.core.clear_tables();
         }
-        Ok(())
+    }
+
+    /// Both rails updated from `start` by `loads` over `step` passages (halved on folds).
+    fn update_rails(
+        &mut self,
+        start: &[Profile; 2],
+        loads: &[WearLoad; 2],
+        step: f64,
+    ) -> Result<(f64, Vec<Profile>), String> {
+        let at = self.steps.last().expect("never empty").passages;
+        update_halving_on_folds(
+            start,
+            loads,
+            step,
+            &self.settings.smoothing,
+            self.settings.rail_nodes,
+            &mut self.scratch,
+        )
+        .map_err(|(_, e)| format!("rail update at {at:.0} axle passages: {e}"))
+    }
+
+    /// A controlled step of the rails (see [`WheelTrajectory`]'s and
+    /// [`crate::wear::step_control`]): the step taken and the new rails. The midpoint state
+    /// is evaluated on tables of its own rails, so that the estimate sees the contact
+    /// geometry change with the state.
+    fn controlled_step(
+        &mut self,
+        start: &[Profile; 2],
+        loads: &[WearLoad; 2],
+        cap: f64,
+        tolerance_m: f64,
+    ) -> Result<(f64, Vec<Profile>), String> {
+        let mut step = self.stepping.first_try(cap);
+        let mut rejections = 0;
+        loop {
+            let (half, mid) = self.update_rails(start, loads, 0.5 * step)?;
+            step = 2.0 * half;
+            let mid: [Profile; 2] = mid
+                .try_into()
+                .map_err(|_| "a rail update returned other than two rails".to_string())?;
+            self.clear_tables();
+            let mid_loads = self
+                .loads_at(&mid)?
+                .ok_or_else(|| "the rails lost their traffic inside a step".to_string())?;
+            let (taken, next) = self.update_rails(start, &mid_loads, step)?;
+            let (_, euler) = self.update_rails(start, loads, taken)?;
+            let error_m = state_error_m(start, &euler, &next)?;
+            match decide(taken, error_m, tolerance_m, rejections) {
+                StepDecision::Retry { step: shorter } => {
+                    rejections += 1;
+                    self.stepping.counts.rejected += 1;
+                    step = shorter;
+                }
+                StepDecision::Accept {
+                    next_step,
+                    over_tolerance,
+                } => {
+                    self.stepping.taken(error_m, over_tolerance);
+                    self.stepping.proposed = Some(next_step);
+                    return Ok((taken, next));
+                }
+            }
+        }
     }
 
     /// What its steady-curving solves did.
@@ -873,6 +1051,7 @@ impl<'a> RailTrajectory<'a> {
                 .fold(ConvergedByStage::default(), |a, t| {
                     a.merged(&t.core.converged())
                 }),
+            steps: self.stepping.counts,
         }
     }
 

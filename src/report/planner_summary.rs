@@ -429,6 +429,34 @@ fn cache_section(s: &mut String, f: &Forecast) {
         crate::planner::trajectory::UNWORN_IF_UNSOLVED_RADIUS_M,
         sci(c.worst_residual),
     );
+    wear_steps_section(s, &c.wear_steps);
+}
+
+/// Issue 15: what the wear steps of the reference trajectories did.
+fn wear_steps_section(s: &mut String, w: &crate::planner::record::StepCounts) {
+    let _ = writeln!(s, "## Wear steps\n");
+    if w.rejected == 0 && w.largest_error_m == 0.0 {
+        let _ = writeln!(
+            s,
+            "{} wear steps taken over the reference trajectories, each sized by the \
+             strategy's depth limit or size (no error control: `step = {{ strategy = \
+             \"controlled\", … }}` sizes the steps from an error estimate).\n",
+            w.accepted
+        );
+        return;
+    }
+    let _ = writeln!(
+        s,
+        "{} controlled wear steps taken over the reference trajectories (midpoint steps, \
+         each sized so that its estimate of the Euler step's local error on the measures \
+         meets the tolerance); {} tries were rejected and retried shorter; {} steps were \
+         taken after the last retry with the estimate still above the tolerance (a contact \
+         jump inside the step); largest estimate of a step taken {} mm.\n",
+        w.accepted,
+        w.rejected,
+        w.over_tolerance,
+        num(w.largest_error_m / MM, 4),
+    );
 }
 
 /// Issue 15: the numerical error beside the sample spread, from a coarse/fine pair.
@@ -448,10 +476,12 @@ fn numerical_error_section(s: &mut String, check: Option<&StepCheck>) {
     };
     let _ = writeln!(
         s,
-        "The scenario was run again with every wear step halved (same seed and samples). \
-         A step applies its start state's loads for the whole step (an error of at least first \
-         order in the step), so the reported value's numerical error is estimated as \
-         2 × |coarse − fine|: exact at first order, conservative above it.\n"
+        "The scenario was run again with every wear step halved (same seed and samples; \
+         with step control: the error tolerances and the depth limits halved). An Euler \
+         step (adaptive, constant) has an error of first order in the step, a controlled \
+         midpoint step one of first order in its tolerance, so the reported value's \
+         numerical error is estimated as 2 × |coarse − fine|: exact at first order, \
+         conservative above it.\n"
     );
     let _ = writeln!(
         s,

@@ -15,6 +15,7 @@
 
 use super::load::WearLoad;
 use super::step::{StepDepth, StepStrategy};
+use super::step_control::{decide, measure_gap_m, StepDecision};
 use super::update::{sizing_load, update_profile, Smoothing, UpdateScratch};
 use crate::profile::{GeometryError, Profile};
 
@@ -47,6 +48,11 @@ pub enum EvolutionError {
     NoWear,
     #[error("more than {max} steps: the step strategy is too fine for the total")]
     TooManySteps { max: usize },
+    #[error("step {step}: {source}")]
+    Estimate {
+        step: usize,
+        source: super::step_control::EstimateError,
+    },
 }
 
 /// Settings shared by the drivers.
@@ -169,28 +175,44 @@ fn evolve_wheel_with_rail_loads(
         total_m,
         settings.wheel_nodes,
         settings,
-        StepStrategy::wheel_step_m,
-        |current| {
+        StepSizing {
+            size: StepStrategy::wheel_step_m,
+            tolerance_m: settings.step.wheel_error_m(),
+        },
+        |current, kept| {
             let loads = provider.loads(current, rail)?;
             check_load(&loads.wheel, current)?;
             check_load(&loads.rail, rail)?;
-            rail_loads.push(loads.rail);
+            // A controlled step's midpoint state is not a state of the trajectory.
+            if kept {
+                rail_loads.push(loads.rail);
+            }
             Ok(loads.wheel)
         },
     )?;
     Ok((snapshots, rail_loads))
 }
 
+/// How a driver's steps are sized: the strategy's step for a load (at most what remains),
+/// and the tolerance of a controlled strategy's error estimate.
+#[derive(Clone, Copy)]
+struct StepSizing {
+    size: fn(&StepStrategy, &WearLoad, f64) -> f64,
+    tolerance_m: Option<f64>,
+}
+
 /// The stepping loop all drivers share: from `initial`, repeatedly take the load of the
-/// current profile, size the step with `size` (at most what remains of `total`), scale and
-/// update, until `total` is reached.
+/// current profile, size the step with `sizing` (at most what remains of `total`), scale and
+/// update, until `total` is reached. With a tolerance the step is a controlled midpoint step
+/// ([`super::step_control`]); `load_of` is told whether the state it loads is one the
+/// trajectory keeps (`true`) or a step's midpoint (`false`).
 fn step_until(
     initial: &Profile,
     total: f64,
     nodes: usize,
     settings: &EvolutionSettings,
-    size: fn(&StepStrategy, &WearLoad, f64) -> f64,
-    mut load_of: impl FnMut(&Profile) -> Result<WearLoad, EvolutionError>,
+    sizing: StepSizing,
+    mut load_of: impl FnMut(&Profile, bool) -> Result<WearLoad, EvolutionError>,
 ) -> Result<Vec<Snapshot>, EvolutionError> {
     let mut out = vec![Snapshot {
         step: 0,
@@ -200,6 +222,7 @@ fn step_until(
     }];
     let mut scratch = UpdateScratch::default();
     let mut done = 0.0;
+    let mut proposed: Option<f64> = None;
     while done < total * (1.0 - 1e-12) {
         let step = out.len();
         if step > settings.max_steps {
@@ -207,18 +230,42 @@ fn step_until(
                 max: settings.max_steps,
             });
         }
-        let current = &out[step - 1].profile;
-        let load = load_of(current)?;
-        if load.max_depth() <= 0.0 && matches!(settings.step, StepStrategy::Adaptive { .. }) {
+        let mut current = out[step - 1].profile.clone();
+        if sizing.tolerance_m.is_some() && current.len() != nodes {
+            // A controlled step applies the midpoint state's load on the start's nodes, and
+            // every update returns `nodes` points: the initial profile is put on as many.
+            current = current
+                .resampled(nodes)
+                .map_err(|source| EvolutionError::Update { step, source })?;
+        }
+        let load = load_of(&current, true)?;
+        if load.max_depth() <= 0.0 && !matches!(settings.step, StepStrategy::Constant { .. }) {
             return Err(EvolutionError::NoWear);
         }
-        let sizing = sizing_load(settings.step_depth, &settings.smoothing, current, &load)
+        let sized = sizing_load(settings.step_depth, &settings.smoothing, &current, &load)
             .map_err(|source| EvolutionError::Update { step, source })?;
-        let amount = size(&settings.step, &sizing, total - done);
+        let cap = (sizing.size)(&settings.step, &sized, total - done);
+        let (amount, applied) = match sizing.tolerance_m {
+            None => (cap, load),
+            Some(tolerance_m) => {
+                let first = proposed.map_or(cap, |p: f64| p.min(cap));
+                let midpoint = Midpoint {
+                    start: &current,
+                    load: &load,
+                    nodes,
+                    settings,
+                    step,
+                };
+                let (amount, applied, next) =
+                    midpoint.controlled(first, tolerance_m, &mut load_of, &mut scratch)?;
+                proposed = Some(next);
+                (amount, applied)
+            }
+        };
         done += amount;
         let next = advance(
-            current,
-            &load,
+            &current,
+            &applied,
             amount,
             nodes,
             settings,
@@ -228,6 +275,69 @@ fn step_until(
         out.push(next);
     }
     Ok(out)
+}
+
+/// One controlled step of a driver from `start` with its `load`.
+struct Midpoint<'a> {
+    start: &'a Profile,
+    load: &'a WearLoad,
+    nodes: usize,
+    settings: &'a EvolutionSettings,
+    step: usize,
+}
+
+impl Midpoint<'_> {
+    /// The start profile updated by `load` over `amount`.
+    fn update(
+        &self,
+        load: &WearLoad,
+        amount: f64,
+        scratch: &mut UpdateScratch,
+    ) -> Result<Profile, EvolutionError> {
+        update_profile(
+            self.start,
+            &load.scaled_depth(amount),
+            &self.settings.smoothing,
+            self.nodes,
+            scratch,
+        )
+        .map_err(|source| EvolutionError::Update {
+            step: self.step,
+            source,
+        })
+    }
+
+    /// Tries `first`, retried shorter while the estimate is above `tolerance_m`: the step
+    /// taken, the midpoint load to apply over it, and the next step proposed.
+    fn controlled(
+        &self,
+        first: f64,
+        tolerance_m: f64,
+        load_of: &mut impl FnMut(&Profile, bool) -> Result<WearLoad, EvolutionError>,
+        scratch: &mut UpdateScratch,
+    ) -> Result<(f64, WearLoad, f64), EvolutionError> {
+        let step = self.step;
+        let mut amount = first;
+        let mut rejections = 0;
+        loop {
+            let mid = self.update(self.load, 0.5 * amount, scratch)?;
+            let mid_load = load_of(&mid, false)?;
+            check_load(&mid_load, self.start)?;
+            let euler = self.update(self.load, amount, scratch)?;
+            let next = self.update(&mid_load, amount, scratch)?;
+            let error = measure_gap_m(self.start, &euler, &next)
+                .map_err(|source| EvolutionError::Estimate { step, source })?;
+            match decide(amount, error, tolerance_m, rejections) {
+                StepDecision::Retry { step: shorter } => {
+                    rejections += 1;
+                    amount = shorter;
+                }
+                StepDecision::Accept { next_step, .. } => {
+                    return Ok((amount, mid_load, next_step));
+                }
+            }
+        }
+    }
 }
 
 /// A rail over `total_passages` axle passages under wheel classes `(profile, p_j)`; the rail
@@ -259,8 +369,11 @@ pub fn evolve_rail(
         total_passages,
         settings.rail_nodes,
         settings,
-        StepStrategy::rail_step_passages,
-        |current| class_weighted_rail_load(provider, wheel_classes, current),
+        StepSizing {
+            size: StepStrategy::rail_step_passages,
+            tolerance_m: settings.step.rail_error_m(),
+        },
+        |current, _| class_weighted_rail_load(provider, wheel_classes, current),
     )
 }
 
@@ -307,15 +420,21 @@ pub fn evolve_combined(
         total_passages,
         settings.rail_nodes,
         settings,
-        StepStrategy::rail_step_passages,
-        |current| {
+        StepSizing {
+            size: StepStrategy::rail_step_passages,
+            tolerance_m: settings.step.rail_error_m(),
+        },
+        |current, kept| {
             let (trajectory, mut rail_loads) =
                 evolve_wheel_with_rail_loads(provider, wheel, current, wheel_life_m, settings)?;
             let last = trajectory.last().map_or(wheel, |s| &s.profile);
             let final_load = provider.loads(last, current)?;
             check_load(&final_load.rail, current)?;
             rail_loads.push(final_load.rail);
-            wheels.push(trajectory);
+            // The wheel trajectory of a controlled step's midpoint rail is not kept.
+            if kept {
+                wheels.push(trajectory);
+            }
             mean_rail_load(&rail_loads)
         },
     )?;

@@ -17,6 +17,7 @@ pub mod law;
 pub mod load;
 pub mod patch;
 pub mod step;
+pub mod step_control;
 pub mod update;
 
 pub use evolution::{

@@ -30,6 +30,51 @@ pub enum StepStrategy {
         max_wheel_km: f64,
         max_rail_axle_passages: f64,
     },
+    /// Steps sized by an estimate of their error (issue 15). Each step is an explicit
+    /// midpoint step: the loads are evaluated half a step on (the state after an Euler half
+    /// step) and applied from the start state over the whole step. The difference between
+    /// that step and the Euler step (the start loads over the whole step), h·‖S(L½) − S(L₀)‖∞
+    /// of removed depth after the update's smoothing S, estimates the Euler step's local
+    /// error ((h²/2)·dL/dx); a step whose estimate exceeds `wheel_error_mm` (`rail_error_mm`)
+    /// is rejected and retried shorter, and the next step is sized so that the estimate meets
+    /// the tolerance ([`controlled_step_factor`]). The midpoint step taken is one order more
+    /// accurate than the Euler step the estimate describes (local extrapolation), so the
+    /// tolerance bounds the error from above. The depth limits and caps bound the step as in
+    /// `adaptive` (and, in the planner, the age of a wheelset's contact table).
+    Controlled {
+        wheel_error_mm: f64,
+        rail_error_mm: f64,
+        wheel_depth_mm: f64,
+        rail_depth_mm: f64,
+        max_wheel_km: f64,
+        max_rail_axle_passages: f64,
+    },
+}
+
+/// Safety factor on the step a controlled step's error estimate proposes (the usual 0.9 of
+/// ODE step control: the estimate is itself an estimate, and a step a little below the
+/// proposal is rejected less often).
+pub const STEP_SAFETY: f64 = 0.9;
+/// Bounds of the factor by which a controlled step may change from one step to the next:
+/// growth at most ×2, shrinkage at most ×¼ per rejection (the usual ODE bounds; they keep a
+/// single outlier estimate from swinging the step).
+pub const STEP_GROWTH_MAX: f64 = 2.0;
+pub const STEP_SHRINK_MAX: f64 = 0.25;
+/// Rejections of one controlled step before it is accepted with its estimate above the
+/// tolerance (counted and reported): six shrinks by at least ¼ are a 4096th of the step;
+/// an estimate that does not fall with h² over that range is not a smooth step error
+/// (a contact jump inside the step) and a shorter step does not remove it.
+pub const MAX_STEP_REJECTIONS: usize = 6;
+
+/// Factor for the next step from a controlled step's error estimate `error` against
+/// `tolerance` (same unit): the estimate grows with h², so h·(tol/err)^½ meets the
+/// tolerance; times [`STEP_SAFETY`], clamped to [[`STEP_SHRINK_MAX`], [`STEP_GROWTH_MAX`]].
+pub fn controlled_step_factor(error: f64, tolerance: f64) -> f64 {
+    // No error (or none measurable, NaN included): grow by the bound.
+    if error.is_nan() || error <= 0.0 {
+        return STEP_GROWTH_MAX;
+    }
+    (STEP_SAFETY * (tolerance / error).sqrt()).clamp(STEP_SHRINK_MAX, STEP_GROWTH_MAX)
 }
 
 impl Default for StepStrategy {
@@ -75,6 +120,21 @@ impl StepStrategy {
                 ("max_wheel_km", max_wheel_km),
                 ("max_rail_axle_passages", max_rail_axle_passages),
             ],
+            StepStrategy::Controlled {
+                wheel_error_mm,
+                rail_error_mm,
+                wheel_depth_mm,
+                rail_depth_mm,
+                max_wheel_km,
+                max_rail_axle_passages,
+            } => vec![
+                ("wheel_error_mm", wheel_error_mm),
+                ("rail_error_mm", rail_error_mm),
+                ("wheel_depth_mm", wheel_depth_mm),
+                ("rail_depth_mm", rail_depth_mm),
+                ("max_wheel_km", max_wheel_km),
+                ("max_rail_axle_passages", max_rail_axle_passages),
+            ],
         };
         for (parameter, value) in values {
             if !(value.is_finite() && value > 0.0) {
@@ -89,6 +149,11 @@ impl StepStrategy {
         let step = match *self {
             StepStrategy::Constant { wheel_km, .. } => wheel_km * 1e3,
             StepStrategy::Adaptive {
+                wheel_depth_mm,
+                max_wheel_km,
+                ..
+            }
+            | StepStrategy::Controlled {
                 wheel_depth_mm,
                 max_wheel_km,
                 ..
@@ -107,6 +172,11 @@ impl StepStrategy {
                 rail_depth_mm,
                 max_rail_axle_passages,
                 ..
+            }
+            | StepStrategy::Controlled {
+                rail_depth_mm,
+                max_rail_axle_passages,
+                ..
             } => threshold_step(
                 rail_depth_mm * 1e-3,
                 load.max_depth(),
@@ -114,6 +184,32 @@ impl StepStrategy {
             ),
         };
         step.min(remaining)
+    }
+
+    /// The tolerance on a controlled wheel step's error estimate (m of removed depth), `None`
+    /// for the other strategies.
+    pub fn wheel_error_m(&self) -> Option<f64> {
+        match *self {
+            StepStrategy::Controlled { wheel_error_mm, .. } => Some(wheel_error_mm * 1e-3),
+            _ => None,
+        }
+    }
+
+    /// The tolerance on a controlled rail step's error estimate (m), `None` otherwise.
+    pub fn rail_error_m(&self) -> Option<f64> {
+        match *self {
+            StepStrategy::Controlled { rail_error_mm, .. } => Some(rail_error_mm * 1e-3),
+            _ => None,
+        }
+    }
+
+    /// The wheel depth limit (m) of an adaptive or controlled strategy.
+    pub fn wheel_depth_limit_m(&self) -> Option<f64> {
+        match *self {
+            StepStrategy::Adaptive { wheel_depth_mm, .. }
+            | StepStrategy::Controlled { wheel_depth_mm, .. } => Some(wheel_depth_mm * 1e-3),
+            StepStrategy::Constant { .. } => None,
+        }
     }
 }
 
