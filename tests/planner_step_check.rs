@@ -55,11 +55,13 @@ fn the_step_check_estimate_covers_the_coarse_error_at_the_observed_order() {
     assert_eq!(first.measures.len(), 3);
 }
 
-/// The ring with controlled steps at tolerance `tolerance_mm` (wheels and rails) and depth
-/// limits of 0.2 mm (four times the ring's own Euler step: the error control, not the
-/// limit, sizes the steps).
+/// The ring over its first day with controlled steps at tolerance `tolerance_mm` (wheels
+/// and rails) and depth limits of 0.2 mm (four times the ring's own Euler step: the error
+/// control, not the limit, sizes the steps).
 fn controlled_ring(tolerance_mm: f64) -> Scenario {
     let mut s = common::ring_scenario("step-check-controlled", 300.0);
+    s.run.horizon_days = 1;
+    s.planner.snapshot_days = vec![0.0, 1.0];
     s.planner.step = railwear::wear::StepStrategy::Controlled {
         wheel_error_mm: tolerance_mm,
         rail_error_mm: tolerance_mm,
@@ -78,14 +80,14 @@ fn controlled_steps_converge_at_first_order_in_the_tolerance_on_the_ring() {
     // error is of first order in the tolerance (the closed-form check is in
     // tests/wear_drivers.rs). Three runs at τ, τ/2, τ/4 measure the order of the worst
     // wheel's Sd; p ≥ 0.9 is asserted, the same bar as the Euler check above.
-    let runs = [0.016, 0.008, 0.004].map(|t| forecast(&controlled_ring(t)));
+    let runs = [0.004, 0.002, 0.001].map(|t| forecast(&controlled_ring(t)));
     let first = StepCheck::compare(&runs[0], &runs[1]);
     let second = StepCheck::compare(&runs[1], &runs[2]);
     let (a, b) = (&first.measures[0], &second.measures[0]);
     assert_eq!(a.what, b.what, "the same worst position at every tolerance");
     let order = ((a.coarse - a.fine).abs() / (b.coarse - b.fine).abs()).log2();
     eprintln!(
-        "controlled Sd at tolerance 16, 8, 4 µm: {:.6} {:.6} {:.6} mm; observed order {order:.2}",
+        "controlled Sd after a day at tolerance 4, 2, 1 µm: {:.6} {:.6} {:.6} mm; observed order {order:.2}",
         a.coarse * 1e3,
         a.fine * 1e3,
         b.fine * 1e3

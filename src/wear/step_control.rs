@@ -12,14 +12,20 @@
 //!   depth (S the update's smoothing, linear), ≈ (h²/2)·dL/dx: the Euler step's local error
 //!   to leading order. The estimate is that difference read on the measures that matter
 //!   ([`measure_gap_m`]): on a wheel the largest change of flange thickness Sd, flange height
-//!   Sh and qR, on a rail of vertical, side and 45° wear. Read on the measures rather than
-//!   as the largest depth difference over the nodes: a narrow contact band that moves by a
-//!   node between two states changes the depth at a node by its whole height and no
-//!   measure, and a sup-norm estimate of it does not fall with the step (measured on the
-//!   default scenario's rails: ten times the steps of the depth limit alone).
+//!   Sh and qR, on a rail of vertical, side and 45° wear — what issue 15 asks the steps to
+//!   converge on. The largest depth difference over the nodes was tried first: a narrow
+//!   contact band that moves by a node between two states changes the depth at that node by
+//!   its whole height and no measure by as much; on the default scenario's first 60 days it
+//!   took 1926 rail steps against 1161 with the measures (187 Euler steps at the depth
+//!   limit).
+//! * **Fresh geometry.** The loads of both states must come from contact geometry of their
+//!   own profiles (the planner rebuilds the tables for each): from one shared table they
+//!   differ only by where the wear is placed, and the estimate misses the contact's change.
 //! * **The decision.** The estimate grows with h², so the step that meets tolerance τ is
 //!   h·(τ/e)^½ ([`super::step::controlled_step_factor`]): above τ the step is retried that
-//!   much shorter, at or below it is taken and the next one proposed from it. After
+//!   much shorter, at or below it is taken and the next one proposed from it (the standard
+//!   step control of Hairer, Nørsett and Wanner, *Solving Ordinary Differential Equations
+//!   I*, §II.4, with its safety factor and bounds). After
 //!   [`super::step::MAX_STEP_REJECTIONS`] retries the step is taken above the tolerance and
 //!   the caller counts it: an estimate that does not fall as h² is a contact jump inside the
 //!   step, not a smooth step error.
