@@ -202,6 +202,32 @@ impl Stepping {
         self.counts.over_tolerance += u64::from(over_tolerance);
         self.counts.largest_error_m = self.counts.largest_error_m.max(error_m);
     }
+
+    /// Judges a tried controlled step of size `step` with estimate `error_m`: the shorter
+    /// step to retry at, or `None` when it is taken (counted, the next step proposed).
+    fn judge(
+        &mut self,
+        step: f64,
+        error_m: f64,
+        tolerance_m: f64,
+        rejections: &mut usize,
+    ) -> Option<f64> {
+        match decide(step, error_m, tolerance_m, *rejections) {
+            StepDecision::Retry { step } => {
+                *rejections += 1;
+                self.counts.rejected += 1;
+                Some(step)
+            }
+            StepDecision::Accept {
+                next_step,
+                over_tolerance,
+            } => {
+                self.taken(error_m, over_tolerance);
+                self.proposed = Some(next_step);
+                None
+            }
+        }
+    }
 }
 
 /// The error estimate of a controlled step over the profiles of a state (m): the largest
@@ -534,18 +560,15 @@ impl<'a> WheelTrajectory<'a> {
             let (taken_m, next) = self.update_wheels(start, &mid_loads, step_m)?;
             let (_, euler) = self.update_wheels(start, loads, taken_m)?;
             let error_m = state_error_m(start, &euler, &next)?;
-            match decide(taken_m, error_m, tolerance_m, rejections) {
-                StepDecision::Retry { step } => {
-                    rejections += 1;
-                    self.stepping.counts.rejected += 1;
-                    step_m = step;
-                }
-                StepDecision::Accept {
-                    next_step,
-                    over_tolerance,
-                } => {
-                    self.stepping.taken(error_m, over_tolerance);
-                    self.stepping.proposed = Some(next_step);
+            if std::env::var_os("RAILWEAR_TRACE").is_some() {
+                trace_controlled_try(taken_m / 1e3, error_m, start, &euler, &next);
+            }
+            match self
+                .stepping
+                .judge(taken_m, error_m, tolerance_m, &mut rejections)
+            {
+                Some(shorter) => step_m = shorter,
+                None => {
                     let sizing = sizing_loads(&mid_loads, start, &self.settings)?;
                     return Ok((taken_m, next, sizing));
                 }
@@ -689,6 +712,34 @@ fn trace_wheel_load(w: usize, load: &WearLoad, profile: &Profile, step_m: f64) {
         w + 1,
         depth * step_m * 1e3,
         profile.points()[node].x * 1e3
+    );
+}
+
+/// `RAILWEAR_TRACE`: a controlled wheel step's try, its estimate and the measure gaps
+/// (Sd, Sh, qR) of the wheel that sets it.
+fn trace_controlled_try(
+    step_km: f64,
+    error_m: f64,
+    start: &[Profile],
+    euler: &[Profile],
+    next: &[Profile],
+) {
+    let gaps = start
+        .iter()
+        .zip(euler)
+        .zip(next)
+        .filter_map(|((s, e), n)| crate::wear::step_control::measure_gaps_m(s, e, n).ok())
+        .max_by(|a, b| {
+            let m = |g: &[f64; 3]| g.iter().fold(0.0, |x: f64, v| x.max(v.abs()));
+            m(a).total_cmp(&m(b))
+        })
+        .unwrap_or([0.0; 3]);
+    eprintln!(
+        "  controlled try {step_km:.1} km: estimate {:.4} mm (Sd {:+.4}, Sh {:+.4}, qR {:+.4})",
+        error_m * 1e3,
+        gaps[0] * 1e3,
+        gaps[1] * 1e3,
+        gaps[2] * 1e3
     );
 }
 
@@ -1016,20 +1067,12 @@ impl<'a> RailTrajectory<'a> {
             let (taken, next) = self.update_rails(start, &mid_loads, step)?;
             let (_, euler) = self.update_rails(start, loads, taken)?;
             let error_m = state_error_m(start, &euler, &next)?;
-            match decide(taken, error_m, tolerance_m, rejections) {
-                StepDecision::Retry { step: shorter } => {
-                    rejections += 1;
-                    self.stepping.counts.rejected += 1;
-                    step = shorter;
-                }
-                StepDecision::Accept {
-                    next_step,
-                    over_tolerance,
-                } => {
-                    self.stepping.taken(error_m, over_tolerance);
-                    self.stepping.proposed = Some(next_step);
-                    return Ok((taken, next));
-                }
+            match self
+                .stepping
+                .judge(taken, error_m, tolerance_m, &mut rejections)
+            {
+                Some(shorter) => step = shorter,
+                None => return Ok((taken, next)),
             }
         }
     }

@@ -97,7 +97,19 @@ pub fn measure_gap_m(
     euler: &Profile,
     midpoint: &Profile,
 ) -> Result<f64, EstimateError> {
-    let gaps: [f64; 3] = match start.kind() {
+    Ok(measure_gaps_m(start, euler, midpoint)?
+        .iter()
+        .fold(0.0, |m: f64, g| m.max(g.abs())))
+}
+
+/// The signed measure differences (Euler − midpoint, m) of [`measure_gap_m`]: wheels
+/// [Sd, Sh, qR], rails [vertical, side, 45°].
+pub fn measure_gaps_m(
+    start: &Profile,
+    euler: &Profile,
+    midpoint: &Profile,
+) -> Result<[f64; 3], EstimateError> {
+    Ok(match start.kind() {
         ProfileKind::Wheel => {
             let (a, b) = (wheel_measures(euler)?, wheel_measures(midpoint)?);
             [
@@ -114,6 +126,5 @@ pub fn measure_gap_m(
                 a.wear_45 - b.wear_45,
             ]
         }
-    };
-    Ok(gaps.iter().fold(0.0, |m: f64, g| m.max(g.abs())))
+    })
 }
