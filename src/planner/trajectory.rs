@@ -182,6 +182,37 @@ pub struct WheelTrajectory<'a> {
     last_good: Vec<Option<CellLoads>>,
     scratch: UpdateScratch,
     stepping: Stepping,
+    /// `RAILWEAR_TRACE`: per cell of the last evaluation, its radius, its share-weighted
+    /// wheel wear (sum of depths per metre) and its equilibrium positions.
+    traced_cells: Vec<TracedCell>,
+}
+
+/// What `RAILWEAR_TRACE` keeps of a cell's evaluation.
+#[derive(Debug, Clone)]
+struct TracedCell {
+    radius_m: f64,
+    wear: f64,
+    positions: Option<nalgebra::DVector<f64>>,
+}
+
+/// `RAILWEAR_TRACE`: the cells whose wheel wear changed by more than a quarter between the
+/// start and the midpoint state of a controlled try, with the largest change of their
+/// equilibrium's positions (m or rad): a jump of millimetres is another branch.
+fn trace_cell_changes(start: &[TracedCell], mid: &[TracedCell]) {
+    for (c, (a, b)) in start.iter().zip(mid).enumerate() {
+        let change = (b.wear - a.wear).abs() / a.wear.abs().max(b.wear.abs()).max(1e-300);
+        if change > 0.25 {
+            let moved = match (&a.positions, &b.positions) {
+                (Some(p), Some(q)) if p.len() == q.len() => (p - q).amax(),
+                _ => f64::NAN,
+            };
+            eprintln!(
+                "    cell {c} (R {:.0} m): wheel wear {:.3e} -> {:.3e}, equilibrium moved by \
+                 {moved:.2e}",
+                a.radius_m, a.wear, b.wear
+            );
+        }
+    }
 }
 
 /// A controlled trajectory's proposal for its next step and the tally of its steps.
@@ -389,6 +420,7 @@ impl<'a> WheelTrajectory<'a> {
             last_good,
             scratch: UpdateScratch::default(),
             stepping: Stepping::default(),
+            traced_cells: Vec::new(),
         })
     }
 
@@ -408,8 +440,16 @@ impl<'a> WheelTrajectory<'a> {
                 &mut self.last_good[c],
                 &mut self.reused,
                 &mut self.dropped,
-            )?
-            .wheels;
+            )?;
+            if std::env::var_os("RAILWEAR_TRACE").is_some() {
+                self.traced_cells.truncate(c);
+                self.traced_cells.push(TracedCell {
+                    radius_m: cell.case.radius_m,
+                    wear: cell.share * loads.wheels.iter().flat_map(|l| &l.depth).sum::<f64>(),
+                    positions: loads.warm.as_ref().map(|w| w.positions.clone()),
+                });
+            }
+            let loads = loads.wheels;
             match &mut total {
                 None => {
                     let mut t = loads;
@@ -556,13 +596,16 @@ impl<'a> WheelTrajectory<'a> {
             let (half_m, mid) = self.update_wheels(start, loads, 0.5 * step_m)?;
             step_m = 2.0 * half_m;
             self.use_geometry(&mid);
+            let start_cells = std::mem::take(&mut self.traced_cells);
             let mid_loads = self.loads_at(&mid)?;
             let (taken_m, next) = self.update_wheels(start, &mid_loads, step_m)?;
             let (_, euler) = self.update_wheels(start, loads, taken_m)?;
             let error_m = state_error_m(start, &euler, &next)?;
             if std::env::var_os("RAILWEAR_TRACE").is_some() {
                 trace_controlled_try(taken_m / 1e3, error_m, start, &euler, &next);
+                trace_cell_changes(&start_cells, &self.traced_cells);
             }
+            self.traced_cells = start_cells;
             match self
                 .stepping
                 .judge(taken_m, error_m, tolerance_m, &mut rejections)
