@@ -604,6 +604,9 @@ impl<'a> WheelTrajectory<'a> {
             if std::env::var_os("RAILWEAR_TRACE").is_some() {
                 trace_controlled_try(taken_m / 1e3, error_m, start, &euler, &next);
                 trace_cell_changes(&start_cells, &self.traced_cells);
+                if std::env::var_os("RAILWEAR_TRACE_PATH").is_some() {
+                    self.trace_wear_path(start, loads, taken_m, &start_cells)?;
+                }
             }
             self.traced_cells = start_cells;
             match self
@@ -617,6 +620,34 @@ impl<'a> WheelTrajectory<'a> {
                 }
             }
         }
+    }
+
+    /// `RAILWEAR_TRACE_PATH` (with `RAILWEAR_TRACE`): each cell's wheel wear along the
+    /// Euler path from `start` at 1/16, 1/8, 1/4 and 1/2 of the step, beside the start's —
+    /// a smooth load changes in proportion, a jump shows as a step between two fractions.
+    /// Diagnostic only: it costs four more evaluations per try, and leaves the tables and
+    /// warm starts of its last state (the try's own midpoint is evaluated again after it).
+    fn trace_wear_path(
+        &mut self,
+        start: &[Profile],
+        loads: &[WearLoad],
+        step_m: f64,
+        start_cells: &[TracedCell],
+    ) -> Result<(), String> {
+        let mut rows: Vec<Vec<f64>> = start_cells.iter().map(|c| vec![c.wear]).collect();
+        for fraction in [1.0 / 16.0, 1.0 / 8.0, 0.25, 0.5] {
+            let (_, state) = self.update_wheels(start, loads, fraction * step_m)?;
+            self.use_geometry(&state);
+            self.loads_at(&state)?;
+            for (row, cell) in rows.iter_mut().zip(&self.traced_cells) {
+                row.push(cell.wear);
+            }
+        }
+        for (c, row) in rows.iter().enumerate() {
+            let text: Vec<String> = row.iter().map(|w| format!("{w:.3e}")).collect();
+            eprintln!("    path cell {c}: {}", text.join(" "));
+        }
+        Ok(())
     }
 
     /// Contact tables built on `profiles` for every wheelset (those of other profiles are
