@@ -29,7 +29,12 @@
 //!   class mix of the traffic), one rail trajectory per distinct curve.
 //! * **Tracing**: with the environment variable `RAILWEAR_TRACE` set, every step is logged
 //!   to stderr (distance, evaluations, reused solves) — to see where a long forecast spends
-//!   its time.
+//!   its time; with controlled steps also every try (its estimate, the Sd/Sh/qR gaps, the
+//!   cells whose wear changed by a quarter), and with `RAILWEAR_TRACE_PATH` each cell's wear
+//!   along the try's Euler path (four more evaluations per try: a diagnostic).
+//! * **Controlled steps** (`StepStrategy::Controlled`): midpoint steps sized from their
+//!   error estimate ([`crate::wear::step_control`]); every state they evaluate gets contact
+//!   tables of its own profiles.
 
 use crate::contact::ProfileId;
 use crate::planner::load_core::LoadCore;
