@@ -31,7 +31,7 @@
 //!   to stderr (distance, evaluations, reused solves) — to see where a long forecast spends
 //!   its time; with controlled steps also every try (its estimate, the Sd/Sh/qR gaps, the
 //!   cells whose wear changed by a quarter), and with `RAILWEAR_TRACE_PATH` each cell's wear
-//!   along the try's Euler path (four more evaluations per try: a diagnostic).
+//!   along the try's Euler path (six more evaluations per try: a diagnostic).
 //! * **Controlled steps** (`StepStrategy::Controlled`): midpoint steps sized from their
 //!   error estimate ([`crate::wear::step_control`]); every state they evaluate gets contact
 //!   tables of its own profiles.
@@ -628,10 +628,11 @@ impl<'a> WheelTrajectory<'a> {
     }
 
     /// `RAILWEAR_TRACE_PATH` (with `RAILWEAR_TRACE`): each cell's wheel wear along the
-    /// Euler path from `start` at 1/16, 1/8, 1/4 and 1/2 of the step, beside the start's —
-    /// a smooth load changes in proportion, a jump shows as a step between two fractions.
-    /// Diagnostic only: it costs four more evaluations per try, and leaves the tables and
-    /// warm starts of its last state (the try's own midpoint is evaluated again after it).
+    /// Euler path from `start` at 0, 1/64, 1/16, 1/8, 1/4 and 1/2 of the step, beside the
+    /// start's — a smooth load changes in proportion at small fractions, a jump shows as a
+    /// step between two of them (0 checks that the update itself changes nothing). Diagnostic
+    /// only: it costs six more evaluations per try, and leaves the tables and warm starts of
+    /// its last state (the try's own midpoint is evaluated again after it).
     fn trace_wear_path(
         &mut self,
         start: &[Profile],
@@ -640,7 +641,7 @@ impl<'a> WheelTrajectory<'a> {
         start_cells: &[TracedCell],
     ) -> Result<(), String> {
         let mut rows: Vec<Vec<f64>> = start_cells.iter().map(|c| vec![c.wear]).collect();
-        for fraction in [1.0 / 16.0, 1.0 / 8.0, 0.25, 0.5] {
+        for fraction in [0.0, 1.0 / 64.0, 1.0 / 16.0, 1.0 / 8.0, 0.25, 0.5] {
             let (_, state) = self.update_wheels(start, loads, fraction * step_m)?;
             self.use_geometry(&state);
             self.loads_at(&state)?;
