@@ -117,6 +117,25 @@ fn zobory_switches_to_the_flange_formula_above_the_flange_angle() {
     assert!((flange - 6.25e-8).abs() < 1e-20, "{flange}");
 }
 
+/// A wear band on `p`: `rate` × a Gaussian of 6 mm width centred at y = −10 mm.
+fn band(p: &Profile, rate: f64, basis: LoadBasis) -> WearLoad {
+    WearLoad {
+        basis,
+        depth: p
+            .points()
+            .iter()
+            .map(|q| rate * (-((q.x + 0.010) / 0.006).powi(2)).exp())
+            .collect(),
+        lost: 0.0,
+    }
+}
+
+/// The profile's height at the band centre (y = −10 mm; its outermost crossing), m.
+fn radius_at_band(p: &Profile) -> f64 {
+    let s = p.crossings_at_y(-0.010);
+    p.point_at(s[s.len() - 1]).y
+}
+
 /// Rail wear band whose rate depends on which wheel runs on it: scale × Gaussian at y0.
 struct ClassProvider;
 
@@ -126,18 +145,9 @@ impl WearLoadProvider for ClassProvider {
         // property would do; the rate doubles for the worn class.
         let worn = wheel.points()[wheel.extreme_point_index()].y < -0.0285;
         let rate = if worn { 2e-9 } else { 1e-9 };
-        let band = |p: &Profile, basis| WearLoad {
-            basis,
-            depth: p
-                .points()
-                .iter()
-                .map(|q| rate * (-((q.x + 0.010) / 0.006).powi(2)).exp())
-                .collect(),
-            lost: 0.0,
-        };
         Ok(PairLoads {
-            wheel: band(wheel, LoadBasis::PerMetreRun),
-            rail: band(rail, LoadBasis::PerAxlePassage),
+            wheel: band(wheel, rate, LoadBasis::PerMetreRun),
+            rail: band(rail, rate, LoadBasis::PerAxlePassage),
         })
     }
 }
@@ -194,21 +204,8 @@ struct CoupledBand {
 
 impl WearLoadProvider for CoupledBand {
     fn loads(&mut self, wheel: &Profile, rail: &Profile) -> Result<PairLoads, EvolutionError> {
-        let at = |p: &Profile| {
-            let s = p.crossings_at_y(-0.010);
-            p.point_at(s[s.len() - 1]).y
-        };
-        let wheel_wear = at(wheel) - at(&self.new_wheel);
+        let wheel_wear = radius_at_band(wheel) - radius_at_band(&self.new_wheel);
         let rail_rate = 1e-9 * (1.0 + wheel_wear / MM);
-        let band = |p: &Profile, rate: f64, basis| WearLoad {
-            basis,
-            depth: p
-                .points()
-                .iter()
-                .map(|q| rate * (-((q.x + 0.010) / 0.006).powi(2)).exp())
-                .collect(),
-            lost: 0.0,
-        };
         Ok(PairLoads {
             wheel: band(wheel, 1e-9, LoadBasis::PerMetreRun),
             rail: band(rail, rail_rate, LoadBasis::PerAxlePassage),
@@ -275,25 +272,11 @@ struct SelfLimitingBand {
 const BAND_RATE: f64 = 1e-9;
 const BAND_SCALE_M: f64 = 0.5e-3;
 
-fn radius_at_band(p: &Profile) -> f64 {
-    let s = p.crossings_at_y(-0.010);
-    p.point_at(s[s.len() - 1]).y
-}
-
 impl WearLoadProvider for SelfLimitingBand {
     fn loads(&mut self, wheel: &Profile, rail: &Profile) -> Result<PairLoads, EvolutionError> {
         self.evaluations += 1;
         let worn = radius_at_band(wheel) - radius_at_band(&self.new_wheel);
         let rate = BAND_RATE * (-worn / BAND_SCALE_M).exp();
-        let band = |p: &Profile, rate: f64, basis| WearLoad {
-            basis,
-            depth: p
-                .points()
-                .iter()
-                .map(|q| rate * (-((q.x + 0.010) / 0.006).powi(2)).exp())
-                .collect(),
-            lost: 0.0,
-        };
         Ok(PairLoads {
             wheel: band(wheel, rate, LoadBasis::PerMetreRun),
             rail: band(rail, 0.0, LoadBasis::PerAxlePassage),

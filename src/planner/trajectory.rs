@@ -190,6 +190,25 @@ pub struct WheelTrajectory<'a> {
     /// `RAILWEAR_TRACE`: per cell of the last evaluation, its radius, its share-weighted
     /// wheel wear (sum of depths per metre) and its equilibrium positions.
     traced_cells: Vec<TracedCell>,
+    /// The tracing asked for by the environment, read once (not per cell and step).
+    trace: Trace,
+}
+
+/// Which `RAILWEAR_TRACE*` variables are set.
+#[derive(Debug, Clone, Copy, Default)]
+struct Trace {
+    steps: bool,
+    path: bool,
+}
+
+impl Trace {
+    fn from_env() -> Self {
+        let steps = std::env::var_os("RAILWEAR_TRACE").is_some();
+        Trace {
+            steps,
+            path: steps && std::env::var_os("RAILWEAR_TRACE_PATH").is_some(),
+        }
+    }
 }
 
 /// What `RAILWEAR_TRACE` keeps of a cell's evaluation.
@@ -426,6 +445,7 @@ impl<'a> WheelTrajectory<'a> {
             scratch: UpdateScratch::default(),
             stepping: Stepping::default(),
             traced_cells: Vec::new(),
+            trace: Trace::from_env(),
         })
     }
 
@@ -446,7 +466,7 @@ impl<'a> WheelTrajectory<'a> {
                 &mut self.reused,
                 &mut self.dropped,
             )?;
-            if std::env::var_os("RAILWEAR_TRACE").is_some() {
+            if self.trace.steps {
                 self.traced_cells.truncate(c);
                 self.traced_cells.push(TracedCell {
                     radius_m: cell.case.radius_m,
@@ -531,7 +551,7 @@ impl<'a> WheelTrajectory<'a> {
             next.measures.push(wheel_state(&profile, &self.initial[w])?);
             next.profiles.push(profile);
         }
-        if std::env::var_os("RAILWEAR_TRACE").is_some() {
+        if self.trace.steps {
             for (w, load) in loads.iter().enumerate() {
                 trace_wheel_load(w, load, &last.profiles[w], step_m);
             }
@@ -606,10 +626,10 @@ impl<'a> WheelTrajectory<'a> {
             let (taken_m, next) = self.update_wheels(start, &mid_loads, step_m)?;
             let (_, euler) = self.update_wheels(start, loads, taken_m)?;
             let error_m = state_error_m(start, &euler, &next)?;
-            if std::env::var_os("RAILWEAR_TRACE").is_some() {
+            if self.trace.steps {
                 trace_controlled_try(taken_m / 1e3, error_m, start, &euler, &next);
                 trace_cell_changes(&start_cells, &self.traced_cells);
-                if std::env::var_os("RAILWEAR_TRACE_PATH").is_some() {
+                if self.trace.path {
                     self.trace_wear_path(start, loads, taken_m, &start_cells)?;
                 }
             }

@@ -13,6 +13,8 @@
 //! Each step: loads of the current profiles → step size from the strategy → linear scaling →
 //! update (smoothing, removal along the normal, re-parameterisation).
 
+use std::borrow::Cow;
+
 use super::load::WearLoad;
 use super::step::{StepDepth, StepStrategy};
 use super::step_control::{decide, measure_gap_m, StepDecision};
@@ -230,14 +232,17 @@ fn step_until(
                 max: settings.max_steps,
             });
         }
-        let mut current = out[step - 1].profile.clone();
-        if sizing.tolerance_m.is_some() && current.len() != nodes {
+        let last = &out[step - 1].profile;
+        let current = if sizing.tolerance_m.is_some() && last.len() != nodes {
             // A controlled step applies the midpoint state's load on the start's nodes, and
             // every update returns `nodes` points: the initial profile is put on as many.
-            current = current
-                .resampled(nodes)
-                .map_err(|source| EvolutionError::Update { step, source })?;
-        }
+            Cow::Owned(
+                last.resampled(nodes)
+                    .map_err(|source| EvolutionError::Update { step, source })?,
+            )
+        } else {
+            Cow::Borrowed(last)
+        };
         let load = load_of(&current, true)?;
         if load.max_depth() <= 0.0 && !matches!(settings.step, StepStrategy::Constant { .. }) {
             return Err(EvolutionError::NoWear);
@@ -245,8 +250,19 @@ fn step_until(
         let sized = sizing_load(settings.step_depth, &settings.smoothing, &current, &load)
             .map_err(|source| EvolutionError::Update { step, source })?;
         let cap = (sizing.size)(&settings.step, &sized, total - done);
-        let (amount, applied) = match sizing.tolerance_m {
-            None => (cap, load),
+        let next = match sizing.tolerance_m {
+            None => advance(
+                &current,
+                &load,
+                cap,
+                nodes,
+                settings,
+                StepMark {
+                    step,
+                    total: done + cap,
+                },
+                &mut scratch,
+            )?,
             Some(tolerance_m) => {
                 let first = proposed.map_or(cap, |p: f64| p.min(cap));
                 let midpoint = Midpoint {
@@ -256,25 +272,29 @@ fn step_until(
                     settings,
                     step,
                 };
-                let (amount, applied, next) =
-                    midpoint.controlled(first, tolerance_m, &mut load_of, &mut scratch)?;
-                proposed = Some(next);
-                (amount, applied)
+                let taken = midpoint.controlled(first, tolerance_m, &mut load_of, &mut scratch)?;
+                proposed = Some(taken.next_step);
+                Snapshot {
+                    step,
+                    amount: done + taken.amount,
+                    profile: taken.profile,
+                    step_max_depth: taken.load.max_depth() * taken.amount,
+                }
             }
         };
-        done += amount;
-        let next = advance(
-            &current,
-            &applied,
-            amount,
-            nodes,
-            settings,
-            StepMark { step, total: done },
-            &mut scratch,
-        )?;
+        done = next.amount;
         out.push(next);
     }
     Ok(out)
+}
+
+/// A controlled step taken: its size, the midpoint load applied over it, the profile it
+/// gave, and the size proposed for the next step.
+struct TakenStep {
+    amount: f64,
+    load: WearLoad,
+    profile: Profile,
+    next_step: f64,
 }
 
 /// One controlled step of a driver from `start` with its `load`.
@@ -307,15 +327,14 @@ impl Midpoint<'_> {
         })
     }
 
-    /// Tries `first`, retried shorter while the estimate is above `tolerance_m`: the step
-    /// taken, the midpoint load to apply over it, and the next step proposed.
+    /// Tries `first`, retried shorter while the estimate is above `tolerance_m`.
     fn controlled(
         &self,
         first: f64,
         tolerance_m: f64,
         load_of: &mut impl FnMut(&Profile, bool) -> Result<WearLoad, EvolutionError>,
         scratch: &mut UpdateScratch,
-    ) -> Result<(f64, WearLoad, f64), EvolutionError> {
+    ) -> Result<TakenStep, EvolutionError> {
         let step = self.step;
         let mut amount = first;
         let mut rejections = 0;
@@ -333,7 +352,12 @@ impl Midpoint<'_> {
                     amount = shorter;
                 }
                 StepDecision::Accept { next_step, .. } => {
-                    return Ok((amount, mid_load, next_step));
+                    return Ok(TakenStep {
+                        amount,
+                        load: mid_load,
+                        profile: next,
+                        next_step,
+                    });
                 }
             }
         }

@@ -33,10 +33,11 @@ pub enum StepStrategy {
     /// Steps sized by an estimate of their error (issue 15). Each step is an explicit
     /// midpoint step: the loads are evaluated half a step on (the state after an Euler half
     /// step) and applied from the start state over the whole step. The difference between
-    /// that step and the Euler step (the start loads over the whole step), h·‖S(L½) − S(L₀)‖∞
-    /// of removed depth after the update's smoothing S, estimates the Euler step's local
-    /// error ((h²/2)·dL/dx); a step whose estimate exceeds `wheel_error_mm` (`rail_error_mm`)
-    /// is rejected and retried shorter, and the next step is sized so that the estimate meets
+    /// that step and the Euler step (the start loads over the whole step), read on the
+    /// maintenance measures (wheel Sd, Sh, qR; rail vertical, side and 45° wear), estimates
+    /// the Euler step's local error ((h²/2)·dL/dx, see [`super::step_control`]); a step
+    /// whose estimate exceeds `wheel_error_mm` (`rail_error_mm`) is rejected and retried
+    /// shorter, and the next step is sized so that the estimate meets
     /// the tolerance ([`controlled_step_factor`]). The midpoint step taken is one order more
     /// accurate than the Euler step the estimate describes (local extrapolation), so the
     /// tolerance bounds the error from above. The depth limits and caps bound the step as in
