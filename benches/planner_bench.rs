@@ -120,6 +120,7 @@ fn cell_benches(c: &mut Criterion) {
             speed_mps: speed_kmh / 3.6,
             leading: LeadingEnd::One,
             friction: [0.35; 2],
+            lubrication: Default::default(),
             track_section,
             payload_state: 0,
         };

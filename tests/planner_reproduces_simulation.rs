@@ -226,6 +226,7 @@ fn ring_case(track_section: Option<usize>) -> CurveCase {
         speed_mps: 60.0 / 3.6,
         leading: LeadingEnd::One,
         friction: [0.35; 2],
+        lubrication: Default::default(),
         track_section,
         payload_state: 0,
     }

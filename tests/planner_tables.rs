@@ -54,6 +54,7 @@ fn narrow_tables_give_the_same_coach_loads() {
         speed_mps: 70.0 / 3.6,
         leading: LeadingEnd::One,
         friction: [0.3; 2],
+        lubrication: Default::default(),
         track_section: None,
         payload_state: 0,
     };
@@ -68,6 +69,7 @@ fn narrow_tables_give_the_same_tram_loads() {
         speed_mps: 14.0 / 3.6,
         leading: LeadingEnd::Two,
         friction: [0.3; 2],
+        lubrication: Default::default(),
         track_section: None,
         payload_state: 0,
     };

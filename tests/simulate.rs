@@ -163,3 +163,120 @@ wheel_km = 40.0
     assert!(y < -0.025, "deepest wear at y = {y}");
     assert!(wheel_measures(last).is_ok());
 }
+
+/// A case's `rail_lubrication` reaches the provider per rail: the high rail of the left
+/// curve (the right one) takes the high rail's state, the other the low rail's; without the
+/// key both are dry.
+#[test]
+fn rail_lubrication_of_a_case_reaches_each_rail() {
+    use railwear::wear::Lubrication;
+    let dir = std::env::temp_dir().join(format!("railwear-lubrication-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let case = |extra: &str| {
+        format!(
+            r#"
+name = "test"
+vehicle = "{}"
+section = "{}"
+speed_kmh = 60.0
+[[friction]]
+high_rail = 0.15
+low_rail = 0.35
+weight = 1.0
+[wear]
+law = {{ law = "archard" }}
+{extra}
+[run]
+mode = "rail"
+rail_mgt = 0.01
+"#,
+            root("fleets/vehicles/manchester.toml").display(),
+            root("networks/sections/manchester_r600.toml").display()
+        )
+    };
+    let file = dir.join("lubricated.toml");
+    std::fs::write(
+        &file,
+        case(r#"rail_lubrication = { high_rail = "deliberate", low_rail = "natural" }"#),
+    )
+    .unwrap();
+    let prepared = prepare(&file).unwrap();
+    assert_eq!(
+        prepared.tracked,
+        Side::Right,
+        "the high rail of a left curve"
+    );
+    let mut expected = [Lubrication::Natural; 2];
+    expected[Side::Right.index()] = Lubrication::Deliberate;
+    assert_eq!(prepared.lubrication, expected);
+    assert_eq!(prepared.provider().lubrication, expected);
+    let file = dir.join("dry.toml");
+    std::fs::write(&file, case("")).unwrap();
+    assert_eq!(prepare(&file).unwrap().lubrication, [Lubrication::Dry; 2]);
+    let file = dir.join("bad.toml");
+    std::fs::write(
+        &file,
+        case(r#"rail_lubrication = { high_rail = "oily", low_rail = "natural" }"#),
+    )
+    .unwrap();
+    let err = prepare(&file).unwrap_err().to_string();
+    assert!(err.contains("bad.toml") && err.contains("oily"), "{err}");
+}
+
+/// Gross tonnage: a case's `payload_kg` is carried by the dynamics' vehicle and counted in
+/// its tonnage. Independent reference: the statics put the whole weight on the axles (force
+/// equilibrium), so the mean axle load is (vehicle mass + payload) / axles, and one mega
+/// gross tonne is 10⁶ t over that many axle passages (1e-9 relative: the statics' solve).
+#[test]
+fn a_cases_payload_counts_in_its_gross_tonnage() {
+    let dir = std::env::temp_dir().join(format!("railwear-payload-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let case = |payload: &str| {
+        format!(
+            r#"
+name = "test"
+vehicle = "{}"
+section = "{}"
+speed_kmh = 60.0
+{payload}
+[[friction]]
+high_rail = 0.3
+low_rail = 0.3
+weight = 1.0
+[wear]
+law = {{ law = "archard" }}
+[run]
+mode = "rail"
+rail_mgt = 0.01
+"#,
+            root("fleets/vehicles/a32.toml").display(),
+            root("networks/sections/manchester_r600.toml").display()
+        )
+    };
+    let tare = VehicleModel::load(&root("fleets/vehicles/a32.toml")).unwrap();
+    let tare_t = tare.total_mass_kg() / 1e3;
+    let axles = tare.wheelsets.len() as f64;
+    for payload_kg in [0.0, 4750.0] {
+        let file = dir.join(format!("payload{payload_kg}.toml"));
+        std::fs::write(&file, case(&format!("payload_kg = {payload_kg:?}"))).unwrap();
+        let prepared = prepare(&file).unwrap();
+        let gross_axle_t = (tare_t + payload_kg / 1e3) / axles;
+        assert!(
+            (prepared.axle_load_t / gross_axle_t - 1.0).abs() < 1e-9,
+            "{} t against {gross_axle_t} t",
+            prepared.axle_load_t
+        );
+        let passages = prepared.passages_for_mgt(1.0);
+        assert!(
+            (passages * gross_axle_t / 1e6 - 1.0).abs() < 1e-9,
+            "{passages}"
+        );
+    }
+    let file = dir.join("negative.toml");
+    std::fs::write(&file, case("payload_kg = -1.0")).unwrap();
+    let err = prepare(&file).unwrap_err().to_string();
+    assert!(
+        err.contains("negative.toml") && err.contains("payload_kg"),
+        "{err}"
+    );
+}

@@ -197,6 +197,7 @@ fn two_radii_in_one_class_weighted_against_direct_loads() {
                 speed_mps,
                 leading: LeadingEnd::One,
                 friction: [mu; 2],
+                lubrication: Default::default(),
                 track_section: None,
                 payload_state: 0,
             };

@@ -10,6 +10,7 @@ use anyhow::anyhow;
 use clap::Args;
 
 use super::CliError;
+use crate::contact::Side;
 use crate::profile::measures::{radius_loss, rail_wear, wheel_measures};
 use crate::profile::wear_ops::worn_area;
 use crate::profile::MM;
@@ -112,6 +113,16 @@ fn summary(
         "wear law: {}, friction states: {}",
         spec.wear.law.name(),
         case.friction.len()
+    );
+    let lubrication = |side: Side| {
+        let l = case.lubrication[side.index()];
+        format!("{side} rail {l:?} (k ÷ {})", l.reduction())
+    };
+    let _ = writeln!(
+        s,
+        "rail lubrication in the wear law (the Archard map's factor): {}, {}",
+        lubrication(Side::Left),
+        lubrication(Side::Right)
     );
     let steps = match result {
         SimulationResult::Wheel(w) => format!("wheel steps: {}", w.len() - 1),

@@ -25,6 +25,7 @@ use crate::network::{
     Direction, FrictionClass, Network, TrackUse, VirtualTrack, VirtualTrackOptions,
 };
 use crate::operation::{curve_class_of, LeadingEnd, VehicleHistory};
+use crate::wear::law::Lubrication;
 
 // Radius bins are the curve bands of wheel km (`CURVE_BANDS_M`, doubling from 50 m): each
 // steady-curving solve costs ≈ 10–100 ms for a six-axle tram, and seed 002 Table 1 classes
@@ -50,6 +51,8 @@ pub struct WheelCell {
     pub rails: [std::path::PathBuf; 2],
     /// Friction classes of those rails (which value of a friction state applies).
     pub friction_classes: [FrictionClass; 2],
+    /// The wear law's lubrication on those rails ([`wear_lubrication`]).
+    pub lubrication: [Lubrication; 2],
     /// Share of the type's total distance run in this cell.
     pub share: f64,
     /// The section that contributes most of the cell's length (the first of equals): its
@@ -65,6 +68,7 @@ struct CellKey {
     /// The sections' nominal gauge, nm (an integer, so the key orders and compares).
     gauge_nm: i64,
     friction_classes: [FrictionClass; 2],
+    lubrication: [Lubrication; 2],
     radius_bin: i32,
     left: bool,
     leading_two: bool,
@@ -136,6 +140,7 @@ pub fn wheel_cells(
         let speed = section.speed_mps(direction);
         let rails = travel_rails(section, direction);
         let friction_classes = travel_friction_classes(section, direction);
+        let lubrication = travel_lubrication(section, direction);
         for p in section.pieces() {
             let length = count * p.length_m;
             total += length;
@@ -157,6 +162,7 @@ pub fn wheel_cells(
                 rails: rails.clone(),
                 gauge_nm: (section.geometry.nominal_gauge_m() * 1e9).round() as i64,
                 friction_classes,
+                lubrication,
                 radius_bin,
                 left: !wide && k > 0.0,
                 leading_two: leading_end == LeadingEnd::Two,
@@ -212,6 +218,7 @@ pub fn wheel_cells(
                 },
                 rails: key.rails.clone(),
                 friction_classes: key.friction_classes,
+                lubrication: key.lubrication,
                 share: s.length / total,
                 section: s.main_section.1 as usize,
                 gauge_m: key.gauge_nm as f64 * 1e-9,
@@ -256,6 +263,32 @@ pub fn travel_friction_classes(
     match direction {
         Direction::Forward => [left.friction_class, right.friction_class],
         Direction::Reverse => [right.friction_class, left.friction_class],
+    }
+}
+
+/// The wear law's lubrication on the rails left and right of the direction of travel.
+pub fn travel_lubrication(
+    section: &crate::network::TrackSection,
+    direction: Direction,
+) -> [Lubrication; 2] {
+    let [left, right] = &section.rails;
+    let [l, r] = [&left.lubrication, &right.lubrication].map(wear_lubrication);
+    match direction {
+        Direction::Forward => [l, r],
+        Direction::Reverse => [r, l],
+    }
+}
+
+/// The wear law's lubrication state of a network rail (issue 16): natural → k ÷ 5.5,
+/// deliberate → k ÷ 11, Jendel's factors as seed 001 §4.5 applies them per curve (one factor
+/// for the whole curve: the decay with the distance from the lubricator, which seed 001 §3
+/// describes but does not quantify, is not modelled). Only the Archard map has the factor
+/// ([`crate::wear::WearLaw::on_rail`]).
+pub fn wear_lubrication(lubrication: &crate::network::Lubrication) -> Lubrication {
+    match lubrication {
+        crate::network::Lubrication::None => Lubrication::Dry,
+        crate::network::Lubrication::Natural => Lubrication::Natural,
+        crate::network::Lubrication::Deliberate { .. } => Lubrication::Deliberate,
     }
 }
 

@@ -23,7 +23,8 @@ use crate::fleet::{ClassVariation, InitialProfile};
 use crate::network::{Direction, FrictionClass, RailSide, TrackUse};
 use crate::operation::{LeadingEnd, SampleSettings};
 use crate::planner::cells::{
-    rail_cells, travel_friction_classes, travel_rails, wheel_cells, RailCell, REFERENCE_SAMPLE,
+    rail_cells, travel_friction_classes, travel_lubrication, travel_rails, wheel_cells, RailCell,
+    REFERENCE_SAMPLE,
 };
 use crate::planner::load_core::LoadCore;
 use crate::planner::prewarm::prewarm;
@@ -46,6 +47,7 @@ use crate::profile::{Profile, ProfileKind};
 use crate::scenario::Scenario;
 use crate::vehicle::setup::Rails;
 use crate::vehicle::VehicleModel;
+use crate::wear::Lubrication;
 
 /// `file: message`, without repeating the file when the message (a loader's error) already
 /// starts with it.
@@ -153,6 +155,7 @@ struct WeightedCellSpec {
     leading: LeadingEnd,
     rails: Rails,
     friction_classes: [FrictionClass; 2],
+    lubrication: [Lubrication; 2],
     share: f64,
     /// Section whose irregularities stand for the cell's (time-domain loads).
     section: usize,
@@ -164,6 +167,7 @@ struct RailSpec {
     cell: RailCell,
     rails: Rails,
     friction_classes: [FrictionClass; 2],
+    lubrication: [Lubrication; 2],
     grids: [ProfileGrid; 2],
     /// (vehicle type, rail wheel set used as its wheels, axle share).
     mix: Vec<(usize, usize, f64)>,
@@ -362,6 +366,7 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
                 // gauge of section 0.
                 rails: rails_of(&mut files, &c.rails, c.gauge_m)?,
                 friction_classes: c.friction_classes,
+                lubrication: c.lubrication,
                 share: c.share,
                 section: c.section,
             });
@@ -392,6 +397,7 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
         let section = scenario.network.section(cell.section);
         let paths = travel_rails(section, cell.direction);
         let friction_classes = travel_friction_classes(section, cell.direction);
+        let lubrication = travel_lubrication(section, cell.direction);
         let rails = rails_of(&mut files, &paths, gauge_of(cell.section))?;
         let mix = traffic_mix(
             scenario,
@@ -410,7 +416,7 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
             LoadModel::QuasiStatic => None,
         };
         let key = format!(
-            "{own_track:?}|{friction_classes:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}",
+            "{own_track:?}|{friction_classes:?}|{lubrication:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}",
             cell.radius_m
                 .map(|r| (crate::operation::curve_class_of(r.abs()), r > 0.0)),
             (cell.cant_m / 0.010).round() as i64,
@@ -433,6 +439,7 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
                     cell,
                     rails: rails.clone(),
                     friction_classes,
+                    lubrication,
                     grids,
                     mix,
                 });
@@ -722,6 +729,7 @@ fn build_trajectories<'a>(
                                 speed_mps: c.speed_mps,
                                 leading: c.leading,
                                 friction: scenario.planner.friction_on(c.friction_classes, state),
+                                lubrication: c.lubrication,
                                 track_section: Some(c.section),
                                 payload_state: 0,
                             };
@@ -802,6 +810,7 @@ fn rail_trajectory<'a>(
                             speed_mps: spec.cell.speed_mps,
                             leading,
                             friction,
+                            lubrication: spec.lubrication,
                             track_section: Some(spec.cell.section),
                             payload_state: 0,
                         };

@@ -24,7 +24,7 @@ use crate::vehicle::curving::{steady_curving_from, CurvingCase, WarmStart};
 use crate::vehicle::setup::{vehicle_contacts, Rails, TableCache};
 use crate::vehicle::{DynamicsSettings, VehicleModel};
 use crate::wear::accumulate::{PlacedPatch, RunAccumulator};
-use crate::wear::{EvolutionError, LoadBasis, WearGrid, WearLaw, WearLoad};
+use crate::wear::{EvolutionError, LoadBasis, Lubrication, WearGrid, WearLaw, WearLoad};
 
 /// Half range of the planner's contact tables (m): ±12 mm, the contact module's default
 /// range (issue 3), instead of the dynamics' ±20 mm. A steady state keeps each wheelset
@@ -202,6 +202,9 @@ pub struct CurveCase {
     pub leading: LeadingEnd,
     /// Coefficient of friction on the rails left and right of travel.
     pub friction: [f64; 2],
+    /// The wear law's lubrication on the rails left and right of travel
+    /// ([`crate::wear::WearLaw::on_rail`]; from the network's rails).
+    pub lubrication: [Lubrication; 2],
     /// Network section whose track irregularities a time-domain run of the cell sees
     /// ([`crate::planner::time_domain`]); `None`: ideal track. Steady curving ignores it.
     pub track_section: Option<usize>,
@@ -315,9 +318,9 @@ impl<'a> QuasiStaticCore<'a> {
                     .contacts
                     .iter()
                     .filter(|r| r.wheelset == p && r.side == Some(side));
+                let law = self.law.on_rail(case.lubrication[side.index()]);
                 for r in patches {
-                    self.patch
-                        .compute(&self.law, &local, settings.material, r)?;
+                    self.patch.compute(&law, &local, settings.material, r)?;
                     acc.add_patch(&PlacedPatch {
                         strips: &self.patch.strips,
                         s_wheel: r.s_wheel_m,

@@ -226,7 +226,8 @@ impl<'a> TimeDomainCore<'a> {
                 last_sample = r.distance_m;
             }
             let Some(side) = r.side else { continue };
-            self.patch.compute(&self.law, &local, material, r)?;
+            let law = self.law.on_rail(case.lubrication[side.index()]);
+            self.patch.compute(&law, &local, material, r)?;
             let w = fleet_wheel(axles, r.wheelset, side, case.leading);
             acc[w].add_patch(&PlacedPatch {
                 strips: &self.patch.strips,

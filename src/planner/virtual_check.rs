@@ -71,7 +71,7 @@ use crate::profile::{Profile, ProfileKind};
 use crate::scenario::Scenario;
 use crate::vehicle::setup::Rails;
 use crate::vehicle::{VehicleError, VehicleModel};
-use crate::wear::{WearGrid, WearLaw, WearLoad};
+use crate::wear::{Lubrication, WearGrid, WearLaw, WearLoad};
 
 /// Metres per 1000 km.
 const PER_1000_KM: f64 = 1e6;
@@ -468,6 +468,10 @@ impl WearCheck {
                         speed_mps: s.speed_mps,
                         leading: LeadingEnd::One,
                         friction: [mu; 2],
+                        // The check compares the geometry of the two tracks' situations at
+                        // one friction; lubrication is not a class dimension of the
+                        // virtual track, so both sides are loaded dry.
+                        lubrication: [Lubrication::Dry; 2],
                         track_section: None,
                         payload_state: 0,
                     };

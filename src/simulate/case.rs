@@ -9,6 +9,7 @@
 //! rail = "../rails/uic60_1in40.csv"     # optional: both rails' initial profile (default UIC60 1:40)
 //! wheel = "../../fleets/wheels/s1002.csv" # optional: the evolving wheel (default: the vehicle's)
 //! tracked_rail = "high"                 # high | low | left | right: the rail that wears
+//! payload_kg = 4750.0                   # optional mean payload: loaded dynamics, gross tonnes
 //! creep = "polach"                      # polach | she | linear (dynamics)
 //!
 //! [[friction]]                          # the load collective's friction (seed 001 §4.3)
@@ -32,6 +33,8 @@
 //! smoothing = { method = "gaussian", sigma_mm = 1.0 }   # optional (or moving_average, window_mm)
 //! step = { strategy = "adaptive", wheel_depth_mm = 0.1, rail_depth_mm = 0.05, max_wheel_km = 2000.0, max_rail_axle_passages = 3000.0 }
 //! step_depth = "raw"                    # or "smoothed": the limit bounds the smoothed depth
+//! rail_lubrication = { high_rail = "deliberate", low_rail = "natural" }  # optional (default dry):
+//!                                       # the Archard map's factor per rail (seed 001 §4.5)
 //!
 //! [run]
 //! mode = "rail"                         # rail | wheel | combined (seed 000 Fig. 8)
@@ -43,7 +46,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
-use crate::wear::{Smoothing, StepDepth, StepStrategy, WearLaw};
+use crate::wear::{Lubrication, Smoothing, StepDepth, StepStrategy, WearLaw};
 
 /// Which rail evolves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
@@ -75,6 +78,9 @@ pub enum CaseLocalModel {
     Fastsim,
     Fastrip,
 }
+
+/// Largest accepted `payload_kg` (kg).
+const MAX_PAYLOAD_KG: f64 = 1e6;
 
 /// One friction state of the load collective.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
@@ -127,6 +133,20 @@ pub struct WearSpec {
     /// What the adaptive step's depth limit bounds (`raw` or `smoothed`; default raw).
     #[serde(default)]
     pub step_depth: StepDepth,
+    /// Lubrication of the high and the low rail for the wear law (issue 16; default both
+    /// dry): the Archard map's k is divided by its factor on every patch of that rail
+    /// ([`crate::wear::WearLaw::on_rail`]).
+    #[serde(default)]
+    pub rail_lubrication: Option<RailLubrication>,
+}
+
+/// The wear law's lubrication of each rail of a case (seed 001 §4.5: natural ÷ 5.5,
+/// deliberate ÷ 11; `natural_enblom` ÷ 7 and `deliberate_enblom` ÷ 21 as §5.2 proposes).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RailLubrication {
+    pub high_rail: Lubrication,
+    pub low_rail: Lubrication,
 }
 
 /// What is evolved.
@@ -173,6 +193,11 @@ pub struct CaseSpec {
     pub creep: CaseCreep,
     #[serde(default)]
     pub rtol: Option<f64>,
+    /// Mean payload carried (kg; default 0, the vehicle file's own mass): the dynamics run
+    /// the loaded vehicle ([`crate::vehicle::VehicleModel::with_payload`]) and the tonnage
+    /// counts its gross mass, as the field's mega gross tonnes do.
+    #[serde(default)]
+    pub payload_kg: Option<f64>,
     #[serde(rename = "friction")]
     pub friction: Vec<FrictionCase>,
     #[serde(rename = "wheel_class", default)]
@@ -234,6 +259,12 @@ impl CaseSpec {
             }
         };
         positive("speed_kmh", self.speed_kmh)?;
+        if let Some(p) = self.payload_kg {
+            // 1000 t: far above any rail vehicle's payload; a bound, not a model.
+            if !(p.is_finite() && (0.0..=MAX_PAYLOAD_KG).contains(&p)) {
+                return Err(invalid("payload_kg", p, "must be between 0 and 1e6 kg"));
+            }
+        }
         if self.friction.is_empty() {
             return Err(invalid(
                 "friction",

@@ -20,7 +20,8 @@ use crate::vehicle::{DynamicsError, DynamicsSettings, TrackTable, VehicleError, 
 use crate::wear::evolution::CombinedEvolution;
 use crate::wear::step::axle_passages_for_mgt;
 use crate::wear::{
-    evolve_combined, evolve_rail, evolve_wheel, EvolutionError, EvolutionSettings, Snapshot,
+    evolve_combined, evolve_rail, evolve_wheel, EvolutionError, EvolutionSettings, Lubrication,
+    Snapshot,
 };
 
 /// Why a simulation could not run.
@@ -56,6 +57,8 @@ pub struct PreparedCase {
     pub wheel_classes: Vec<(Profile, f64)>,
     pub tracked: Side,
     pub friction: Vec<FrictionState>,
+    /// The wear law's lubrication of the left and the right rail.
+    pub lubrication: [Lubrication; 2],
     pub settings: DynamicsSettings,
     pub evolution: EvolutionSettings,
     /// Mean axle load of the vehicle (t), for the tonnage.
@@ -79,7 +82,15 @@ pub fn prepare(file: &Path) -> Result<PreparedCase, SimulateError> {
         key,
         message,
     };
-    let vehicle = VehicleModel::load(&base.join(&spec.vehicle))?;
+    let mut vehicle = VehicleModel::load(&base.join(&spec.vehicle))?;
+    if let Some(payload) = spec.payload_kg {
+        vehicle = vehicle.with_payload(payload).ok_or_else(|| {
+            input(
+                "payload_kg",
+                format!("{payload} kg cannot be carried: the vehicle has no carbody mass"),
+            )
+        })?;
+    }
     let section =
         Section::load(&base.join(&spec.section)).map_err(|e| input("section", e.to_string()))?;
     let irregularities = match &spec.irregularities {
@@ -144,6 +155,11 @@ pub fn prepare(file: &Path) -> Result<PreparedCase, SimulateError> {
             }
         })
         .collect();
+    let mut lubrication = [Lubrication::Dry; 2];
+    if let Some(l) = spec.wear.rail_lubrication {
+        lubrication = [l.low_rail; 2];
+        lubrication[outer.index()] = l.high_rail;
+    }
     let mut settings = DynamicsSettings::new(spec.speed_kmh / 3.6, 0.3);
     settings.tangential = match spec.creep {
         CaseCreep::Polach => TangentialModel::Polach(PolachParams::default()),
@@ -171,6 +187,7 @@ pub fn prepare(file: &Path) -> Result<PreparedCase, SimulateError> {
         wheel_classes,
         tracked,
         friction,
+        lubrication,
         settings,
         evolution,
         axle_load_t,
@@ -229,6 +246,7 @@ impl PreparedCase {
             local,
         );
         p.window_m = self.spec.wear.window_m.map(|[a, b]| (a, b));
+        p.lubrication = self.lubrication;
         p.sample_step_m = self.spec.wear.sample_step_m;
         if let Some(rtol) = self.spec.rtol {
             p.rtol = rtol;

@@ -25,7 +25,7 @@ use crate::vehicle::record::ContactRecord;
 use crate::vehicle::setup::{vehicle_contacts, Rails, TableCache};
 use crate::vehicle::{run, DynamicsSettings, RunOptions, TrackTable, VehicleModel};
 use crate::wear::accumulate::{PlacedPatch, RunAccumulator};
-use crate::wear::law::WearLaw;
+use crate::wear::law::{Lubrication, WearLaw};
 use crate::wear::patch::{
     global_strip_wear, local_lateral_load, local_strip_wear, seizure_volume, GlobalPatch,
     LateralLoad, StripWear,
@@ -133,6 +133,9 @@ pub struct DynamicsWearProvider<'a> {
     pub tracked: Side,
     pub friction: Vec<FrictionState>,
     pub law: WearLaw,
+    /// The law's lubrication on the left and the right rail ([`WearLaw::on_rail`]; default
+    /// dry).
+    pub lubrication: [Lubrication; 2],
     pub local_model: LocalPatchModel,
     /// Stations (vehicle reference) whose samples count for wear; `None`: the whole run.
     pub window_m: Option<(f64, f64)>,
@@ -229,6 +232,7 @@ impl<'a> DynamicsWearProvider<'a> {
             tracked,
             friction,
             law,
+            lubrication: [Lubrication::Dry; 2],
             local_model,
             window_m: None,
             sample_step_m: 0.5,
@@ -299,8 +303,9 @@ impl<'a> DynamicsWearProvider<'a> {
                 last_sample = r.distance_m;
             }
             let Some(side) = r.side else { continue };
+            let law = self.law.on_rail(self.lubrication[side.index()]);
             self.patch
-                .compute(&self.law, &self.local_model, self.settings.material, r)?;
+                .compute(&law, &self.local_model, self.settings.material, r)?;
             let weight = r.share * self.sample_step_m / wheelsets;
             let place = PatchPlace {
                 seizure_pressure,

@@ -35,6 +35,22 @@ pub enum WearLaw {
 }
 
 impl WearLaw {
+    /// The law at a contact on a rail with `lubrication` (from the network or a case's
+    /// rails): the Archard map's coefficients reduced by its factor (seed 001 §4.5: the
+    /// map is dry laboratory data, scaled down by field factors). `Dry` leaves the law as it
+    /// is (so a law given with its own lubrication keeps it on unlubricated rails). The
+    /// energy laws (T-gamma, BRR, Zobory) have no lubrication factor in their seeds (000,
+    /// 002, 003, 004): lubrication acts on them only through the lower friction of the rail
+    /// (its friction class), which lowers Tγ; they are returned unchanged.
+    pub fn on_rail(&self, lubrication: Lubrication) -> WearLaw {
+        match self {
+            WearLaw::Archard(p) if lubrication != Lubrication::Dry => {
+                WearLaw::Archard(ArchardParams { lubrication, ..*p })
+            }
+            _ => *self,
+        }
+    }
+
     /// The law's short name as the CLI and files write it.
     pub fn name(&self) -> &'static str {
         match self {
@@ -106,7 +122,9 @@ fn positive(law: &'static str, parameter: &'static str, value: f64) -> Result<()
 }
 
 /// Lubrication state of a contact: reduces the Archard coefficient (seed 001 §4.5, §5.2).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize, Default,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum Lubrication {
     /// Dry: the wear map as measured (laboratory, dry).
