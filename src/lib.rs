@@ -6,8 +6,10 @@
 //! geometry and track irregularities, [`network`] the railway network graph and statistical
 //! virtual tracks, [`fleet`] vehicles, wheel classes and reprofiling, [`operation`] the
 //! semi-Markov operation model, histories and passage accounting, [`scenario`] ties a
-//! network, a fleet and run settings together, [`report`] draws and writes results, [`cli`]
-//! maps the command line onto the library.
+//! network, a fleet and run settings together, [`simulate`] runs one section's wear loop,
+//! [`planner`] the fleet forecast, [`validate`] the field validation against the seeds'
+//! measurements, [`report`] draws and writes results, [`cli`] maps the command line onto the
+//! library.
 
 pub mod cli;
 pub mod contact;
@@ -21,5 +23,6 @@ pub mod scenario;
 pub mod simulate;
 pub mod stats;
 pub mod track;
+pub mod validate;
 pub mod vehicle;
 pub mod wear;

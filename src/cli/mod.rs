@@ -11,6 +11,7 @@ pub mod profile;
 pub mod run;
 pub mod simulate;
 pub mod track;
+pub mod validate;
 pub mod vehicle;
 pub mod wear;
 
@@ -66,6 +67,10 @@ pub enum Command {
     /// scaled step → profile update until a mileage or tonnage, with profiles, measures and
     /// plots per step.
     Simulate(simulate::SimulateArgs),
+    /// The field validation: every site of networks/validation.toml (the seeds' measured
+    /// rail wear, Florence and Tvärbanan) run to the seed's own horizon with its bundled
+    /// case; validation.md with predicted/measured per point, tables and plots.
+    Validate(validate::ValidateArgs),
     /// The Monte Carlo fleet forecast of a scenario (default: the bundled Florence T1
     /// scenario into reports/default): wheel and rail profile manifolds, maintenance
     /// measures, time to limit, workshop load, summary.md.
@@ -141,6 +146,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Curving(args) => vehicle::curving(&args),
         Command::Dynamics(args) => vehicle::dynamics(&args),
         Command::Simulate(args) => simulate::run(&args),
+        Command::Validate(args) => validate::run(&args),
         Command::Run(args) => run::run(&args),
         Command::Merge(args) => run::merge(&args),
         Command::ReprofilingStudy(args) => run::study(&args),

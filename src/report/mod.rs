@@ -14,4 +14,5 @@ pub mod plot;
 pub mod profile_plot;
 pub mod tables;
 pub mod track_plot;
+pub mod validation_report;
 pub mod virtual_track_wear;

@@ -75,7 +75,13 @@ pub enum SimulationResult {
 
 /// Reads a case and everything it names.
 pub fn prepare(file: &Path) -> Result<PreparedCase, SimulateError> {
-    let spec = CaseSpec::load(file)?;
+    prepare_spec(file, CaseSpec::load(file)?)
+}
+
+/// Loads everything `spec` (read from, or derived from, the case file `file`; its paths
+/// are relative to that file's folder) names: for callers that change a case before running
+/// it (`railwear validate` sets the tracked rail and the horizon).
+pub fn prepare_spec(file: &Path, spec: CaseSpec) -> Result<PreparedCase, SimulateError> {
     let base = file.parent().map(Path::to_path_buf).unwrap_or_default();
     let input = |key: &'static str, message: String| SimulateError::Input {
         file: file.to_path_buf(),

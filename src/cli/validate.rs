@@ -1,0 +1,80 @@
+//! `railwear validate [FILE] [--out DIR] [--scale F]`: the field validation of
+//! [`crate::validate`] — every site of the validation file run to the seed's horizon,
+//! written as `validation.md`, `validation.parquet`/`.csv` and `validation.svg`.
+
+use std::path::PathBuf;
+
+use clap::Args;
+
+use super::CliError;
+use crate::report::output::OutputDir;
+use crate::report::plot::render;
+use crate::report::tables::write_tables;
+use crate::report::validation_report::{validation_figure, validation_markdown, validation_table};
+use crate::validate::{run_sites, ValidationSpec};
+
+/// Smallest accepted `--scale`: 10⁻⁴ (a quick look at 0.9 kt on 8.9 MGT still takes a step).
+const MIN_SCALE: f64 = 1e-4;
+
+#[derive(Debug, Args)]
+pub struct ValidateArgs {
+    /// Validation file (TOML; see `railwear::validate::spec`).
+    #[arg(default_value = "networks/validation.toml")]
+    pub file: PathBuf,
+    /// Output folder (written atomically).
+    #[arg(long, default_value = "reports/validation")]
+    pub out: PathBuf,
+    /// Replace an existing output folder.
+    #[arg(long)]
+    pub overwrite: bool,
+    /// Multiply every horizon by F (0 < F ≤ 1) for a quick look; the report then says
+    /// that it is no validation.
+    #[arg(long, default_value_t = 1.0)]
+    pub scale: f64,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+pub fn run(a: &ValidateArgs) -> Result<(), CliError> {
+    if !(a.scale.is_finite() && (MIN_SCALE..=1.0).contains(&a.scale)) {
+        return Err(CliError::User(anyhow::anyhow!(
+            "--scale {} is invalid: must be between {MIN_SCALE} and 1",
+            a.scale
+        )));
+    }
+    let spec = ValidationSpec::load(&a.file)?;
+    let out = OutputDir::create(&a.out, a.overwrite)?;
+    let bar = if a.quiet {
+        indicatif::ProgressBar::hidden()
+    } else {
+        indicatif::ProgressBar::new(spec.sites.len() as u64).with_style(
+            indicatif::ProgressStyle::with_template(
+                "{bar:30} {pos}/{len} sites [{elapsed_precise}] {msg}",
+            )
+            .expect("a valid progress template"),
+        )
+    };
+    bar.enable_steady_tick(std::time::Duration::from_millis(500));
+    let started = std::time::Instant::now();
+    let results = run_sites(&spec, a.scale, &|name| {
+        bar.set_message(name.to_string());
+        bar.inc(1);
+    });
+    bar.finish_and_clear();
+    let results = results?;
+    let seconds = started.elapsed().as_secs_f64();
+    write_tables(&out, &[validation_table(&results)], &[])?;
+    render(&out.file("validation.svg"), &validation_figure(&results))?;
+    out.write(
+        "validation.md",
+        validation_markdown(&results, a.scale, seconds).as_bytes(),
+    )?;
+    let done = out.commit()?;
+    eprintln!(
+        "wrote {} ({} sites, {seconds:.0} s)",
+        done.display(),
+        results.len()
+    );
+    Ok(())
+}
