@@ -172,28 +172,7 @@ fn rail_lubrication_of_a_case_reaches_each_rail() {
     use railwear::wear::Lubrication;
     let dir = std::env::temp_dir().join(format!("railwear-lubrication-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let case = |extra: &str| {
-        format!(
-            r#"
-name = "test"
-vehicle = "{}"
-section = "{}"
-speed_kmh = 60.0
-[[friction]]
-high_rail = 0.15
-low_rail = 0.35
-weight = 1.0
-[wear]
-law = {{ law = "archard" }}
-{extra}
-[run]
-mode = "rail"
-rail_mgt = 0.01
-"#,
-            root("fleets/vehicles/manchester.toml").display(),
-            root("networks/sections/manchester_r600.toml").display()
-        )
-    };
+    let case = |extra: &str| rail_case("manchester.toml", "", extra);
     let file = dir.join("lubricated.toml");
     std::fs::write(
         &file,
@@ -231,28 +210,7 @@ rail_mgt = 0.01
 fn a_cases_payload_counts_in_its_gross_tonnage() {
     let dir = std::env::temp_dir().join(format!("railwear-payload-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let case = |payload: &str| {
-        format!(
-            r#"
-name = "test"
-vehicle = "{}"
-section = "{}"
-speed_kmh = 60.0
-{payload}
-[[friction]]
-high_rail = 0.3
-low_rail = 0.3
-weight = 1.0
-[wear]
-law = {{ law = "archard" }}
-[run]
-mode = "rail"
-rail_mgt = 0.01
-"#,
-            root("fleets/vehicles/a32.toml").display(),
-            root("networks/sections/manchester_r600.toml").display()
-        )
-    };
+    let case = |payload: &str| rail_case("a32.toml", payload, "");
     let tare = VehicleModel::load(&root("fleets/vehicles/a32.toml")).unwrap();
     let tare_t = tare.total_mass_kg() / 1e3;
     let axles = tare.wheelsets.len() as f64;
@@ -279,4 +237,30 @@ rail_mgt = 0.01
         err.contains("negative.toml") && err.contains("payload_kg"),
         "{err}"
     );
+}
+
+/// A rail-mode case text on the Manchester R 600 m section with vehicle file `vehicle`
+/// (in fleets/vehicles), `top` among the top-level keys and `wear` in `[wear]` (Archard).
+fn rail_case(vehicle: &str, top: &str, wear: &str) -> String {
+    format!(
+        r#"
+name = "test"
+vehicle = "{}"
+section = "{}"
+speed_kmh = 60.0
+{top}
+[[friction]]
+high_rail = 0.15
+low_rail = 0.35
+weight = 1.0
+[wear]
+law = {{ law = "archard" }}
+{wear}
+[run]
+mode = "rail"
+rail_mgt = 0.01
+"#,
+        root(&format!("fleets/vehicles/{vehicle}")).display(),
+        root("networks/sections/manchester_r600.toml").display()
+    )
 }
