@@ -38,14 +38,28 @@ proptest! {
     #[test]
     fn removal_takes_off_the_area_it_was_given(spec in bump_spec(), rail in any::<bool>()) {
         // The area between reference and worn profile, measured along the reference normals,
-        // equals the integral of the removed depth up to second-order terms in the depth
-        // gradient and curvature: ≤ 2 % + 1e-3 mm² for these bumps.
+        // equals the integral of the removed depth up to second-order terms. The curvature
+        // term is the offset curve's: an offset by d of an arc of curvature κ sweeps
+        // ∫ (d − κ d²/2) ds, so |κ| d²/2 integrated along the profile is allowed on top of
+        // 2 % (the depth-gradient terms of these bumps) + 1e-3 mm². (Found by proptest: a
+        // 0.24 mm bump 2 mm wide on the rail's field-side corner removes 2.3 % less than
+        // given, −0.02846 mm², and the signed term ∫ κ d²/2 ds is 0.02835 mm².)
         let profile = if rail { uic60(RailInclination::OneIn40, DEFAULT_SPACING_M).unwrap() } else { s1002(DEFAULT_SPACING_M).unwrap() };
         let depth = bumps(&profile, &spec);
         let worn = remove_along_normals(&profile, &depth).unwrap();
         let given = depth_area(&profile, &depth);
         let measured = worn_area(&profile, &worn);
-        prop_assert!((measured - given).abs() <= 0.02 * given + 1e-3 * MM * MM, "{} vs {}", measured, given);
+        let s = profile.arc_length();
+        let curvature_term: f64 = (1..s.len())
+            .map(|i| {
+                let (d, k) = (0.5 * (depth[i] + depth[i - 1]), profile.curvature_at(0.5 * (s[i] + s[i - 1])));
+                0.5 * k.abs() * d * d * (s[i] - s[i - 1])
+            })
+            .sum();
+        prop_assert!(
+            (measured - given).abs() <= 0.02 * given + curvature_term + 1e-3 * MM * MM,
+            "{} vs {} (curvature term {})", measured, given, curvature_term
+        );
         // The worn profile is still a valid, non-self-intersecting curve.
         prop_assert!(Profile::new(profile.kind(), worn.points().to_vec()).is_ok());
     }
