@@ -13,7 +13,9 @@
 //! irregularity = "fra4"            # a model name of `track irregularity --model`
 //! [defaults.rail]                  # both rails
 //! profile = "rails/uic60_1in40.csv"   # relative to this file's folder
-//! lubrication = "none"             # "none" | "natural" | "deliberate"
+//! lubrication = "none"             # "none" | "natural" | "deliberate": the planner divides
+//!                                  # the Archard map's k by 5.5 / 11 on that rail (seed 001
+//!                                  # §4.5; the lubricator distance is recorded, not used)
 //! friction_class = "dry"           # "dry" | "lubricated" (seed 001 §4.3 collectives)
 //!
 //! [[node]]
