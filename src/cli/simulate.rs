@@ -11,7 +11,7 @@ use clap::Args;
 
 use super::CliError;
 use crate::contact::Side;
-use crate::profile::measures::{radius_loss, rail_wear, wheel_measures};
+use crate::profile::measures::{radius_loss, wheel_measures};
 use crate::profile::wear_ops::worn_area;
 use crate::profile::MM;
 use crate::report::output::OutputDir;
@@ -19,7 +19,7 @@ use crate::report::plot::{render, Line, LineFigure, LinePanel};
 use crate::report::profile_plot::{plot_profiles, LabelledProfile};
 use crate::report::tables::{write_tables, ColumnData, Table};
 use crate::simulate::{
-    prepare, PreparedCase, PressureDiagnostics, ProviderCall, SimulationResult,
+    prepare, rail_wear_series, PreparedCase, PressureDiagnostics, ProviderCall, SimulationResult,
     HIGH_PRESSURE_FACTOR,
 };
 use crate::wear::Snapshot;
@@ -363,8 +363,8 @@ fn write_rail(
     snapshots: &[Snapshot],
     case: &PreparedCase,
 ) -> Result<(), CliError> {
-    let mgt_per_passage = case.axle_load_t * 1e-6;
-    let reference = &snapshots[0].profile;
+    let mgt_per_passage = case.mgt_per_passage();
+    let wear = rail_wear_series(snapshots).map_err(|e| CliError::User(anyhow!(e)))?;
     let columns = [
         "side_wear_mm",
         "vertical_wear_mm",
@@ -373,9 +373,7 @@ fn write_rail(
     ];
     let mut values: Vec<Vec<f64>> = vec![Vec::new(); columns.len()];
     let (mut steps, mut passages, mut mgt) = (Vec::new(), Vec::new(), Vec::new());
-    for s in snapshots {
-        let w = rail_wear(&s.profile, reference)
-            .map_err(|e| CliError::User(anyhow!("rail step {}: {e}", s.step)))?;
+    for (s, w) in snapshots.iter().zip(&wear) {
         steps.push(s.step as u64);
         passages.push(s.amount);
         mgt.push(s.amount * mgt_per_passage);

@@ -242,16 +242,26 @@ fn type_virtual_track(
         .map_err(|e| format!("virtual track: {e}"))
 }
 
+/// `of` each rail, left and right of the direction of travel (the section names its rails
+/// looking forward).
+fn along_travel<T>(
+    section: &crate::network::TrackSection,
+    direction: Direction,
+    of: impl Fn(&crate::network::Rail) -> T,
+) -> [T; 2] {
+    let [left, right] = &section.rails;
+    match direction {
+        Direction::Forward => [of(left), of(right)],
+        Direction::Reverse => [of(right), of(left)],
+    }
+}
+
 /// Rail profile files left and right of the direction of travel.
 pub fn travel_rails(
     section: &crate::network::TrackSection,
     direction: Direction,
 ) -> [std::path::PathBuf; 2] {
-    let [left, right] = &section.rails;
-    match direction {
-        Direction::Forward => [left.profile.clone(), right.profile.clone()],
-        Direction::Reverse => [right.profile.clone(), left.profile.clone()],
-    }
+    along_travel(section, direction, |r| r.profile.clone())
 }
 
 /// Friction classes of the rails left and right of the direction of travel.
@@ -259,11 +269,7 @@ pub fn travel_friction_classes(
     section: &crate::network::TrackSection,
     direction: Direction,
 ) -> [FrictionClass; 2] {
-    let [left, right] = &section.rails;
-    match direction {
-        Direction::Forward => [left.friction_class, right.friction_class],
-        Direction::Reverse => [right.friction_class, left.friction_class],
-    }
+    along_travel(section, direction, |r| r.friction_class)
 }
 
 /// The wear law's lubrication on the rails left and right of the direction of travel.
@@ -271,12 +277,7 @@ pub fn travel_lubrication(
     section: &crate::network::TrackSection,
     direction: Direction,
 ) -> [Lubrication; 2] {
-    let [left, right] = &section.rails;
-    let [l, r] = [&left.lubrication, &right.lubrication].map(wear_lubrication);
-    match direction {
-        Direction::Forward => [l, r],
-        Direction::Reverse => [r, l],
-    }
+    along_travel(section, direction, |r| wear_lubrication(&r.lubrication))
 }
 
 /// The wear law's lubrication state of a network rail (issue 16): natural → k ÷ 5.5,

@@ -218,6 +218,8 @@ impl<'a> TimeDomainCore<'a> {
             .map(|(side, grid)| RunAccumulator::new(grid, &rail_grids[side.index()]))
             .collect();
         let local = LocalPatchModel::Fastsim(wear_fastsim_options());
+        // The law on each rail of travel, once for the whole history.
+        let laws = case.lubrication.map(|l| self.law.on_rail(l));
         let step = self.settings.sample_step_m;
         let mut last_sample = f64::NAN;
         for r in records {
@@ -226,8 +228,8 @@ impl<'a> TimeDomainCore<'a> {
                 last_sample = r.distance_m;
             }
             let Some(side) = r.side else { continue };
-            let law = self.law.on_rail(case.lubrication[side.index()]);
-            self.patch.compute(&law, &local, material, r)?;
+            self.patch
+                .compute(&laws[side.index()], &local, material, r)?;
             let w = fleet_wheel(axles, r.wheelset, side, case.leading);
             acc[w].add_patch(&PlacedPatch {
                 strips: &self.patch.strips,

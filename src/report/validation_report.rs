@@ -64,7 +64,7 @@ pub fn validation_markdown(results: &[SiteResult], scale: f64, seconds: f64) -> 
             "- **{}**: case `{}`, {} rail, {} wear steps, {:.0} s; measured: {}.{}",
             r.site.name,
             r.site.case.display(),
-            rail_name(r),
+            r.site.rail.name(),
             r.steps,
             r.seconds,
             r.site.source,
@@ -76,16 +76,6 @@ pub fn validation_markdown(results: &[SiteResult], scale: f64, seconds: f64) -> 
         );
     }
     md
-}
-
-fn rail_name(r: &SiteResult) -> &'static str {
-    use crate::simulate::case::TrackedRail;
-    match r.site.rail {
-        TrackedRail::High => "high",
-        TrackedRail::Low => "low",
-        TrackedRail::Left => "left",
-        TrackedRail::Right => "right",
-    }
 }
 
 /// One row per measured point.

@@ -60,6 +60,18 @@ pub enum TrackedRail {
     Right,
 }
 
+impl TrackedRail {
+    /// The name as the case file writes it.
+    pub fn name(self) -> &'static str {
+        match self {
+            TrackedRail::High => "high",
+            TrackedRail::Low => "low",
+            TrackedRail::Left => "left",
+            TrackedRail::Right => "right",
+        }
+    }
+}
+
 /// The dynamics' creep force model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]

@@ -9,6 +9,7 @@ use crate::contact::{
     FastripOptions, FastsimOptions, PolachParams, Side, TangentialModel, TractionBound,
 };
 use crate::profile::io::{read_profile, ReadOptions};
+use crate::profile::measures::{rail_wear, RailWear};
 use crate::profile::{Profile, ProfileKind};
 use crate::track::{
     irregularity_rng, ElementKind, IrregularityGenerator, IrregularityModel, IrregularitySpec,
@@ -71,6 +72,20 @@ pub enum SimulationResult {
     Wheel(Vec<Snapshot>),
     Rail(Vec<Snapshot>),
     Combined(CombinedEvolution),
+}
+
+/// The rail wear of every snapshot of a rail run against its first (initial) profile; an
+/// error names the step whose profile could not be measured.
+pub fn rail_wear_series(snapshots: &[Snapshot]) -> Result<Vec<RailWear>, String> {
+    let Some(first) = snapshots.first() else {
+        return Ok(Vec::new());
+    };
+    snapshots
+        .iter()
+        .map(|s| {
+            rail_wear(&s.profile, &first.profile).map_err(|e| format!("rail step {}: {e}", s.step))
+        })
+        .collect()
 }
 
 /// Reads a case and everything it names.
@@ -152,20 +167,17 @@ pub fn prepare_spec(file: &Path, spec: CaseSpec) -> Result<PreparedCase, Simulat
     let friction = spec
         .friction
         .iter()
-        .map(|f| {
-            let mut mu = [f.low_rail; 2];
-            mu[outer.index()] = f.high_rail;
-            FrictionState {
-                friction: mu,
-                weight: f.weight,
-            }
+        .map(|f| FrictionState {
+            friction: high_and_low(outer, f.high_rail, f.low_rail),
+            weight: f.weight,
         })
         .collect();
-    let mut lubrication = [Lubrication::Dry; 2];
-    if let Some(l) = spec.wear.rail_lubrication {
-        lubrication = [l.low_rail; 2];
-        lubrication[outer.index()] = l.high_rail;
-    }
+    let lubrication = spec
+        .wear
+        .rail_lubrication
+        .map_or([Lubrication::Dry; 2], |l| {
+            high_and_low(outer, l.high_rail, l.low_rail)
+        });
     let mut settings = DynamicsSettings::new(spec.speed_kmh / 3.6, 0.3);
     settings.tangential = match spec.creep {
         CaseCreep::Polach => TangentialModel::Polach(PolachParams::default()),
@@ -198,6 +210,13 @@ pub fn prepare_spec(file: &Path, spec: CaseSpec) -> Result<PreparedCase, Simulat
         evolution,
         axle_load_t,
     })
+}
+
+/// `[left, right]` with `high` on the `outer` rail and `low` on the other.
+fn high_and_low<T: Copy>(outer: Side, high: T, low: T) -> [T; 2] {
+    let mut both = [low; 2];
+    both[outer.index()] = high;
+    both
 }
 
 fn other(side: Side) -> Side {
@@ -263,6 +282,12 @@ impl PreparedCase {
     /// Axle passages that carry `mgt` million gross tonnes with this vehicle.
     pub fn passages_for_mgt(&self, mgt: f64) -> f64 {
         axle_passages_for_mgt(mgt, self.axle_load_t)
+    }
+
+    /// Million gross tonnes carried per axle passage of this vehicle (the inverse of
+    /// [`Self::passages_for_mgt`]).
+    pub fn mgt_per_passage(&self) -> f64 {
+        self.axle_load_t * 1e-6
     }
 
     /// Runs the case.

@@ -20,7 +20,9 @@ pub mod driver;
 pub mod provider;
 
 pub use case::{CaseError, CaseSpec, RunMode};
-pub use driver::{prepare, wear_fastsim_options, PreparedCase, SimulateError, SimulationResult};
+pub use driver::{
+    prepare, rail_wear_series, wear_fastsim_options, PreparedCase, SimulateError, SimulationResult,
+};
 pub use provider::{
     DynamicsWearProvider, FrictionState, LocalPatchModel, PatchWear, PressureDiagnostics,
     ProviderCall, HIGH_PRESSURE_FACTOR,

@@ -295,6 +295,8 @@ impl<'a> DynamicsWearProvider<'a> {
             WearLaw::Archard(p) => p.seizure_pressure(),
             _ => crate::wear::law::ArchardParams::default().seizure_pressure(),
         };
+        // The law on each rail, once for the whole history.
+        let laws = self.lubrication.map(|l| self.law.on_rail(l));
         let mut last_sample = f64::NAN;
         for r in records {
             if r.distance_m != last_sample {
@@ -303,9 +305,12 @@ impl<'a> DynamicsWearProvider<'a> {
                 last_sample = r.distance_m;
             }
             let Some(side) = r.side else { continue };
-            let law = self.law.on_rail(self.lubrication[side.index()]);
-            self.patch
-                .compute(&law, &self.local_model, self.settings.material, r)?;
+            self.patch.compute(
+                &laws[side.index()],
+                &self.local_model,
+                self.settings.material,
+                r,
+            )?;
             let weight = r.share * self.sample_step_m / wheelsets;
             let place = PatchPlace {
                 seizure_pressure,

@@ -14,10 +14,9 @@ use std::path::PathBuf;
 use rayon::prelude::*;
 
 use super::spec::{PointAt, Quantity, Site, ValidationSpec};
-use crate::profile::measures::rail_wear;
 use crate::profile::MM;
 use crate::simulate::driver::prepare_spec;
-use crate::simulate::{CaseSpec, RunMode, SimulateError, SimulationResult};
+use crate::simulate::{rail_wear_series, CaseSpec, RunMode, SimulateError, SimulationResult};
 
 /// One point's comparison.
 #[derive(Debug, Clone, PartialEq)]
@@ -114,25 +113,25 @@ fn run_site(
     let SimulationResult::Rail(snapshots) = result else {
         unreachable!("the case was set to rail mode")
     };
-    let mgt_per_passage = prepared.axle_load_t * 1e-6;
-    let reference = &snapshots[0].profile;
-    let curve = snapshots
+    let mgt_per_passage = prepared.mgt_per_passage();
+    let wear = rail_wear_series(&snapshots).map_err(|message| ValidationRunError::Measure {
+        validation: spec.file.clone(),
+        site: site.name.clone(),
+        message,
+    })?;
+    let curve: Vec<(f64, f64)> = snapshots
         .iter()
-        .map(|s| {
-            let w = rail_wear(&s.profile, reference).map_err(|e| ValidationRunError::Measure {
-                validation: spec.file.clone(),
-                site: site.name.clone(),
-                message: format!("rail step {}: {e}", s.step),
-            })?;
+        .zip(&wear)
+        .map(|(s, w)| {
             let value = match site.quantity {
                 Quantity::SideWearMm => w.side_wear / MM,
                 Quantity::VerticalWearMm => w.vertical_wear / MM,
                 Quantity::Wear45Mm => w.wear_45 / MM,
                 Quantity::WornAreaMm2 => w.worn_area / (MM * MM),
             };
-            Ok((s.amount * mgt_per_passage, value))
+            (s.amount * mgt_per_passage, value)
         })
-        .collect::<Result<Vec<_>, _>>()?;
+        .collect();
     let points = site
         .points
         .iter()
