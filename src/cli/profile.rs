@@ -12,7 +12,7 @@ use crate::profile::io::{read_profile, write_csv, ReadOptions, ReadProfile};
 use crate::profile::measures::{
     radius_loss, rail_wear, top_of_rail, wheel_measures, GAUGE_DEPTH_M,
 };
-use crate::profile::standard::{s1002, uic60, RailInclination};
+use crate::profile::standard::{a32, bv50, s1002, uic60, RailInclination};
 use crate::profile::wear_ops::depth_along_normals;
 use crate::profile::{Profile, ProfileKind, MM};
 use crate::report::profile_plot::{plot_profiles, DepthSeries, LabelledProfile};
@@ -20,7 +20,9 @@ use crate::report::profile_plot::{plot_profiles, DepthSeries, LabelledProfile};
 #[derive(Debug, Subcommand)]
 pub enum ProfileCommand {
     /// Generate a standard profile from its definition and write it as railwear CSV (mm,
-    /// y to the field side, z up; wheel origin at the tread datum, rail origin at the top).
+    /// y to the field side, z up; wheel origin at the tread datum, rail origin at the top):
+    /// wheels s1002 and a32 (the A32 tram, seed 001, with stated assumptions), rails uic60
+    /// (60E1) and 50e3 (BV50), the rails inclined as --inclination says.
     Generate(GenerateArgs),
     /// Measure a wheel (Sh, Sd, qR; radius loss with --against) or a rail (with --against:
     /// vertical wear at the centreline, side wear 14 mm below the top, 45° gauge-corner wear,
@@ -35,8 +37,14 @@ pub enum ProfileCommand {
 pub enum StandardProfile {
     /// S1002 wheel (EN 13715 / UIC 510-2).
     S1002,
+    /// A32 tram wheel, Stockholm Tvärbanan (seed 001 §3.2.1: 1:40 tread, 1:10 outer section,
+    /// 62° flank, 630 mm; flange height 28, thickness 30 mm and the radii assumed).
+    A32,
     /// 60E1 (UIC60) rail head (EN 13674-1), inclined as --inclination says.
     Uic60,
+    /// 50E3 (BV50) rail head (EN 13674-1), inclined as --inclination says.
+    #[value(name = "50e3", alias = "bv50")]
+    P50e3,
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
@@ -150,10 +158,24 @@ fn generate(a: &GenerateArgs) -> Result<(), CliError> {
             s1002(spacing),
             "S1002 wheel (EN 13715), generated from its analytic definition".to_string(),
         ),
+        StandardProfile::A32 => (
+            a32(spacing),
+            "A32 tram wheel (seed 001 §3.2.1: 1:40 tread, 1:10 outer section, 62° flank), \
+             generated; Sh 28, Sd 30 mm and the radii assumed (src/profile/standard/a32.rs)"
+                .to_string(),
+        ),
         StandardProfile::Uic60 => (
             uic60(a.inclination, spacing),
             format!(
                 "60E1/UIC60 rail head (EN 13674-1), inclination {}, origin at the highest point",
+                a.inclination
+            ),
+        ),
+        StandardProfile::P50e3 => (
+            bv50(a.inclination, spacing),
+            format!(
+                "50E3/BV50 rail head (EN 13674-1 drawing geometry via rohrbecka/EN13674 \
+                 P50E3.swift), inclination {}, origin at the highest point",
                 a.inclination
             ),
         ),

@@ -12,11 +12,14 @@ use super::spec::{
 };
 use super::statics::{distribute, StaticsProblem, GRAVITY_MPS2};
 use crate::profile::io::{read_profile, ReadOptions};
-use crate::profile::standard::{s1002, DEFAULT_SPACING_M};
+use crate::profile::standard::{standard_wheel, DEFAULT_SPACING_M, STANDARD_WHEELS};
 use crate::profile::{Profile, ProfileKind, MM};
 
 /// Name of the built-in S1002 wheel profile in `profile` keys.
-pub const STANDARD_S1002: &str = "s1002";
+pub const STANDARD_S1002: &str = STANDARD_WHEELS[0];
+/// Name of the built-in A32 tram wheel profile in `profile` keys (seed 001 §3.2.1, with the
+/// assumptions of [`crate::profile::standard::a32`]).
+pub const STANDARD_A32: &str = STANDARD_WHEELS[1];
 
 /// Principal moments of inertia about the centre of gravity (kg·m²).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -512,13 +515,14 @@ impl Builder {
         })
     }
 
-    /// A wheel profile by name: the built-in S1002 or a file relative to the vehicle file.
+    /// A wheel profile by name: a built-in ([`STANDARD_S1002`], [`STANDARD_A32`]) or a file
+    /// relative to the vehicle file.
     fn profile(&mut self, key: String, name: &str) -> Result<Profile, VehicleError> {
         if let Some(p) = self.profiles.get(name) {
             return Ok(p.clone());
         }
-        let profile = if name.eq_ignore_ascii_case(STANDARD_S1002) {
-            s1002(DEFAULT_SPACING_M).map_err(|e| VehicleError::Profile {
+        let profile = if let Some(generated) = standard_wheel(name, DEFAULT_SPACING_M) {
+            generated.map_err(|e| VehicleError::Profile {
                 file: self.file.clone(),
                 key: key.clone(),
                 path: name.into(),

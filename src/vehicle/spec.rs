@@ -6,7 +6,7 @@
 //! description = "…"                       # optional
 //!
 //! [wheels]                                 # defaults for every wheelset (all optional)
-//! profile = "../wheels/s1002.csv"          # a file, relative to this file, or "s1002"
+//! profile = "../wheels/s1002.csv"          # a file, relative to this file, "s1002" or "a32"
 //! radius_mm = 460.0                        # nominal rolling radius at the tread datum
 //! flange_back_mm = 1360.0                  # back-to-back spacing
 //!
@@ -102,7 +102,7 @@ pub struct VehicleSpec {
 #[derive(Debug, Clone, PartialEq, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct WheelSpec {
-    /// Both wheels' profile: a file relative to the vehicle file, or `s1002`.
+    /// Both wheels' profile: a file relative to the vehicle file, or `s1002` or `a32` (built in).
     #[serde(default)]
     pub profile: Option<String>,
     #[serde(default)]
