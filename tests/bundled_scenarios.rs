@@ -1,7 +1,6 @@
 //! Every bundled scenario gets through the planner's set-up (fleet, vehicle models at their
 //! payload, initial wheels inside the reprofiling limits, load cells, rail traffic mixes,
-//! trajectories) — the part a user's first `railwear run` needs before any sample — or, for
-//! the one whose vehicle model is a placeholder, stops with an error naming the model file.
+//! trajectories) — the part a user's first `railwear run` needs before any sample.
 //! Zero samples: only the set-up runs.
 
 use std::path::{Path, PathBuf};
@@ -30,19 +29,14 @@ fn set_up(rel: &str) -> Result<(), String> {
 }
 
 #[test]
-fn the_default_and_tvarbanan_scenarios_set_up() {
+fn the_default_tvarbanan_and_minuetto_scenarios_set_up() {
     for rel in [
         "networks/default_scenario.toml",
         "networks/tvarbanan_scenario.toml",
+        "networks/minuetto_scenario.toml",
     ] {
         if let Err(e) = set_up(rel) {
             panic!("{rel}: {e}");
         }
     }
-}
-
-#[test]
-fn the_minuetto_scenario_names_its_placeholder_model() {
-    let err = set_up("networks/minuetto_scenario.toml").unwrap_err();
-    assert!(err.contains("fleets/vehicles/minuetto.toml"), "{err}");
 }
