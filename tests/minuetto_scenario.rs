@@ -54,9 +54,12 @@ fn line_contacts(model: &VehicleModel) -> VehicleContacts {
         kind: Some(ProfileKind::Rail),
         ..Default::default()
     };
-    let rail = read_profile(&common::networks_dir().join("rails/uic60_1in20.csv"), options)
-        .unwrap()
-        .profile;
+    let rail = read_profile(
+        &common::networks_dir().join("rails/uic60_1in20.csv"),
+        options,
+    )
+    .unwrap()
+    .profile;
     let rails = Rails {
         profiles: [rail.clone(), rail],
         gauge_m: 1.435,
@@ -149,8 +152,13 @@ fn static_loads_sum_to_the_weight_and_balance_each_coach() {
         cant_m: 0.0,
         speed_mps: 10.0 / 3.6,
     };
-    let sol = steady_curving(&m, &contacts, &case, &DynamicsSettings::new(case.speed_mps, 0.3))
-        .unwrap();
+    let sol = steady_curving(
+        &m,
+        &contacts,
+        &case,
+        &DynamicsSettings::new(case.speed_mps, 0.3),
+    )
+    .unwrap();
     let q_sum: f64 = sol
         .wheelsets
         .iter()
@@ -174,8 +182,13 @@ fn it_curves_the_tightest_class_and_runs_stably_at_the_line_speed() {
         cant_m: 0.160,
         speed_mps: 75.0 / 3.6,
     };
-    let sol = steady_curving(&m, &contacts, &case, &DynamicsSettings::new(case.speed_mps, 0.3))
-        .unwrap();
+    let sol = steady_curving(
+        &m,
+        &contacts,
+        &case,
+        &DynamicsSettings::new(case.speed_mps, 0.3),
+    )
+    .unwrap();
     let nadal = (70f64.to_radians().tan() - 0.3) / (1.0 + 0.3 * 70f64.to_radians().tan());
     for (k, ws) in sol.wheelsets.iter().enumerate() {
         for w in &ws.wheels {
@@ -188,7 +201,11 @@ fn it_curves_the_tightest_class_and_runs_stably_at_the_line_speed() {
         }
     }
     // The leading wheelset runs out towards its flange.
-    assert!(sol.wheelsets[0].lateral_mm > 3.0, "{}", sol.wheelsets[0].lateral_mm);
+    assert!(
+        sol.wheelsets[0].lateral_mm > 3.0,
+        "{}",
+        sol.wheelsets[0].lateral_mm
+    );
     let speed = 160.0 / 3.6;
     let outcome = hunting_run(
         &m,
@@ -224,7 +241,12 @@ fn the_minuetto_scenario_runs_a_day() {
         let positions: BTreeSet<(u32, String)> = v
             .wheel_classes
             .iter()
-            .map(|&c| (layout.wheel_classes[c].axle, layout.wheel_classes[c].side.clone()))
+            .map(|&c| {
+                (
+                    layout.wheel_classes[c].axle,
+                    layout.wheel_classes[c].side.clone(),
+                )
+            })
             .collect();
         let expected: BTreeSet<(u32, String)> = (1..=8)
             .flat_map(|a| [(a, "a".to_string()), (a, "b".to_string())])
@@ -236,7 +258,10 @@ fn the_minuetto_scenario_runs_a_day() {
     assert_eq!(out.wheel_measures.len(), 8 * 16 * snapshots);
     let mut wheels: BTreeMap<(usize, usize), Vec<_>> = BTreeMap::new();
     for row in &out.wheel_measures {
-        wheels.entry((row.vehicle, row.class)).or_default().push(*row);
+        wheels
+            .entry((row.vehicle, row.class))
+            .or_default()
+            .push(*row);
     }
     assert_eq!(wheels.len(), 8 * 16);
     let new_sd_m = 32.5e-3;
@@ -279,7 +304,10 @@ fn the_minuetto_scenario_runs_a_day() {
                 distance / 1e3
             );
         } else {
-            assert!((worst_sd - new_sd_m).abs() < 1e-5, "vehicle {vehicle} stood still");
+            assert!(
+                (worst_sd - new_sd_m).abs() < 1e-5,
+                "vehicle {vehicle} stood still"
+            );
         }
     }
     // The service plan has up to 7 units out at once.

@@ -195,3 +195,67 @@ fn an_invalid_planner_table_is_rejected_by_name() {
         "{err}"
     );
 }
+
+/// `railwear wheel-states`: the planner's reference wheel after 0 km is the fleet's
+/// initial wheel (the S1002 file, read independently), and after 600 km it has lost flange
+/// thickness and material (wear only removes); a distance out of bounds is refused by name.
+#[test]
+fn wheel_states_writes_the_reference_wheel_at_each_distance() {
+    use railwear::profile::io::{read_profile, ReadOptions};
+    use railwear::profile::measures::wheel_measures;
+    let dir = common::temp_dir("wheel-states");
+    let out = dir.join("states");
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_railwear"))
+        .args(["wheel-states", "tests/data/planner/scenario.toml"])
+        .args(["--km", "0", "--km", "600", "--out"])
+        .arg(&out)
+        .current_dir(root(""))
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let read = |name: &str| {
+        read_profile(&out.join(name), ReadOptions::default())
+            .unwrap_or_else(|e| panic!("{name}: {e}"))
+            .profile
+    };
+    let mut names: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names.len(), 2, "{names:?}");
+    let new = read(&names[0]);
+    let worn = read(&names[1]);
+    assert!(names[0].ends_with("_0km.csv") && names[1].ends_with("_600km.csv"));
+    let s1002 = wheel_measures(
+        &read_profile(&root("fleets/wheels/s1002.csv"), ReadOptions::default())
+            .unwrap()
+            .profile,
+    )
+    .unwrap();
+    let (m0, m1) = (
+        wheel_measures(&new).unwrap(),
+        wheel_measures(&worn).unwrap(),
+    );
+    // 1 µm: the CSV's six decimals in mm and the trajectory's resampling of the file.
+    assert!((m0.flange_thickness - s1002.flange_thickness).abs() < 1e-6);
+    assert!(
+        m1.flange_thickness < m0.flange_thickness - 1e-6,
+        "{m0:?} {m1:?}"
+    );
+    let bad = std::process::Command::new(env!("CARGO_BIN_EXE_railwear"))
+        .args([
+            "wheel-states",
+            "tests/data/planner/scenario.toml",
+            "--km",
+            "2e6",
+            "--out",
+        ])
+        .arg(dir.join("bad"))
+        .current_dir(root(""))
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--km 2000000 is invalid"));
+    std::fs::remove_dir_all(&dir).ok();
+}

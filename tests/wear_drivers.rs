@@ -259,6 +259,54 @@ fn combined_evolution_averages_the_rail_load_over_the_wheel_life() {
     );
 }
 
+#[test]
+fn combined_evolution_weights_each_wheel_state_by_its_share_of_the_wheel_life() {
+    // Adaptive wheel steps of 0.7 mm at 1e-9 m/m are 700 km each, the last 200 km: states at
+    // 0, 700, 1400, 2100, 2800 and 3000 km with radius loss w = 0 … 3 mm. The rail rate
+    // 1e-9 × (1 + w/1 mm) is linear in the distance run, so its mean over the life is its
+    // value at 1500 km, 2.5e-9 per passage (the trapezoidal weights integrate a linear
+    // function exactly), and one rail step of 50 000 passages removes 0.125 mm. The
+    // arithmetic mean of the six states would give 2.667e-9 (0.1333 mm, 6.7 % more).
+    let wheel = s1002(DEFAULT_SPACING_M).unwrap();
+    let rail = uic60(RailInclination::OneIn40, DEFAULT_SPACING_M).unwrap();
+    let mut provider = CoupledBand {
+        new_wheel: wheel.clone(),
+    };
+    let settings = EvolutionSettings {
+        step: StepStrategy::Adaptive {
+            wheel_depth_mm: 0.7,
+            rail_depth_mm: 10.0,
+            max_wheel_km: 1e6,
+            max_rail_axle_passages: 1e6,
+        },
+        smoothing: Smoothing::None,
+        ..Default::default()
+    };
+    let out = evolve_combined(&mut provider, &wheel, &rail, 3000e3, 5e4, &settings).unwrap();
+    assert_eq!(out.rail.len(), 2, "one rail step");
+    let km: Vec<f64> = out.wheel_per_rail_step[0]
+        .iter()
+        .map(|s| (s.amount / 1e3).round())
+        .collect();
+    assert_eq!(km, [0.0, 700.0, 1400.0, 2100.0, 2800.0, 3000.0]);
+    let depth = railwear::profile::wear_ops::depth_along_normals(&rail, &out.rail[1].profile);
+    let centre = rail
+        .points()
+        .iter()
+        .zip(&depth)
+        .filter(|(p, _)| (p.x + 0.010).abs() < 0.1 * MM)
+        .filter_map(|(_, d)| *d)
+        .next()
+        .unwrap();
+    // 0.5 %: the radius loss is read on the sloping tread and the band's peak between nodes
+    // (both ≲ 0.1 %, see the test above); the arithmetic mean is 6.7 % away.
+    assert!(
+        (centre / MM - 0.125).abs() < 0.000625,
+        "rail depth {} mm",
+        centre / MM
+    );
+}
+
 /// A wheel band at y = −10 mm whose rate falls as the band wears (a conforming contact):
 /// dw/dx = r₀·exp(−w/w₀), w the wheel's radius loss at the band. Closed form:
 /// w(x) = w₀·ln(1 + r₀x/w₀). Counts its load evaluations.

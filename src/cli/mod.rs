@@ -14,6 +14,7 @@ pub mod track;
 pub mod validate;
 pub mod vehicle;
 pub mod wear;
+pub mod wheel_states;
 
 use clap::{Parser, Subcommand};
 
@@ -78,6 +79,9 @@ pub enum Command {
     /// Merge the partial results of `railwear run --shard K/N` runs (e.g. a Slurm job
     /// array) into the report one run gives, bit for bit.
     Merge(run::MergeArgs),
+    /// The planner's reference wheel profile of each vehicle after given distances (worn
+    /// wheel classes for case files from railwear's own wheel evolution on a network).
+    WheelStates(wheel_states::WheelStatesArgs),
     /// Reprofiling-interval study: per preventive interval, wheel life in km, material
     /// turned off, probability of reaching a limit before the interval, workshop load.
     ReprofilingStudy(run::StudyArgs),
@@ -150,5 +154,6 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Run(args) => run::run(&args),
         Command::Merge(args) => run::merge(&args),
         Command::ReprofilingStudy(args) => run::study(&args),
+        Command::WheelStates(args) => wheel_states::run(&args),
     }
 }

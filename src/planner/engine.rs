@@ -29,6 +29,7 @@ use crate::planner::cells::{
 use crate::planner::load_core::LoadCore;
 use crate::planner::prewarm::prewarm;
 use crate::planner::quasi_static::{models_at_payload_states, CurveCase, QuasiStaticCore};
+use crate::planner::rail_wheels::{states_of_all, RailWheelState, WheelLife, WheelStates};
 use crate::planner::record::{
     CacheStats, ConvergedByStage, PlanLayout, PlanResult, ProfileGrid, RailInfo, SampleRecord,
     StepCounts, VehicleInfo, WheelClassInfo,
@@ -557,13 +558,7 @@ fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, Plann
             ),
             ("loads".into(), loads_text(&p.loads)),
             ("payload in the wear loads".into(), payload_text(scenario)),
-            (
-                "coupling".into(),
-                "wheels wear against the nominal rails; rails against the fleet's initial wheels \
-                 and the other traffic's wheel classes (at their mean probabilities over the \
-                 horizon)"
-                    .into(),
-            ),
+            ("coupling".into(), coupling_text(p.rail_wheel_states)),
         ],
     };
     Ok(Prepared {
@@ -755,13 +750,23 @@ fn build_trajectories<'a>(
                 .collect::<Result<Vec<_>, _>>()
         })
         .collect::<Result<Vec<_>, _>>()?;
+    let own_states = states_of_all(
+        &wheels,
+        &wheel_lives(scenario, p),
+        scenario.planner.rail_wheel_states,
+    )
+    .map_err(|m| PlannerError::Setup(format!("the wheel states the rails run against: {m}")))?;
     let rails = p
         .rail_specs
         .iter()
         .map(|spec| {
             states
                 .iter()
-                .map(|&state| rail_trajectory(scenario, p, spec, state, steps).map(Mutex::new))
+                .enumerate()
+                .map(|(i, &state)| {
+                    let own: Vec<&WheelStates> = own_states.iter().map(|s| &s[i]).collect();
+                    rail_trajectory(scenario, p, spec, (state, &own), steps).map(Mutex::new)
+                })
                 .collect::<Result<Vec<_>, _>>()
         })
         .collect::<Result<Vec<_>, _>>()?;
@@ -777,11 +782,43 @@ fn build_trajectories<'a>(
     })
 }
 
+/// Each start set's wheel life within the horizon for [`states_of_all`]: the reference
+/// operation's mean distance per vehicle of the set, the set's wheel diameter, the fleet's
+/// reprofiling policy.
+fn wheel_lives<'s>(scenario: &'s Scenario, p: &Prepared) -> Vec<WheelLife<'s>> {
+    let days = scenario.run.horizon_days as usize;
+    let traffic = crate::planner::sample::daily_traffic(scenario, &p.reference, days);
+    (0..p.start_sets.len())
+        .map(|set| {
+            let vehicles: Vec<usize> = (0..p.vehicle_set.len())
+                .filter(|&v| p.vehicle_set[v] == set)
+                .collect();
+            let total: f64 = vehicles
+                .iter()
+                .map(|&v| traffic.vehicle_m[v].iter().sum::<f64>())
+                .sum();
+            let diameter_m = vehicles.first().map_or(0.0, |&v| {
+                scenario.fleet.vehicles[v]
+                    .wheels
+                    .first()
+                    .map_or(0.0, |w| w.diameter_m)
+            });
+            WheelLife {
+                horizon_m: total / vehicles.len().max(1) as f64,
+                diameter_m,
+                policy: &scenario.fleet.reprofiling,
+            }
+        })
+        .collect()
+}
+
+/// The rail trajectory of `spec` in load state `state.0`; `state.1` holds, per start set,
+/// the own fleet's wheel states in that load state.
 fn rail_trajectory<'a>(
     scenario: &'a Scenario,
     p: &'a Prepared,
     spec: &RailSpec,
-    state: LoadState,
+    (state, own): (LoadState, &[&WheelStates]),
     steps: StepSettings,
 ) -> Result<RailTrajectory<'a>, PlannerError> {
     let friction = scenario.planner.friction_on(spec.friction_classes, state);
@@ -819,7 +856,10 @@ fn rail_trajectory<'a>(
                     .collect();
                 RailTraffic {
                     core: load_core(scenario, &p.models[t], state),
-                    wheels: p.rail_wheel_sets[set].1.clone(),
+                    wheel_states: match own.get(set) {
+                        Some(states) => (*states).clone(),
+                        None => vec![RailWheelState::only(p.rail_wheel_sets[set].1.clone())],
+                    },
                     cases,
                     axle_share: share,
                 }
@@ -894,6 +934,23 @@ fn lubricated_text(scenario: &Scenario) -> String {
     )
 }
 
+/// How wheels and rails see each other, for the run description.
+fn coupling_text(rail_wheel_states: usize) -> String {
+    let own = if rail_wheel_states > 1 {
+        format!(
+            "the own fleet's wheels at {rail_wheel_states} states of their wear (reference \
+             trajectory, new to the horizon's mean distance or the first reprofiling limit, \
+             weighted by their share of the axle passages)"
+        )
+    } else {
+        "the fleet's initial wheels".to_string()
+    };
+    format!(
+        "wheels wear against the nominal rails; rails against {own} and the other traffic's \
+         wheel classes (at their mean probabilities over the horizon)"
+    )
+}
+
 /// The summary's line on the payload states of the wear loads.
 fn payload_text(scenario: &Scenario) -> String {
     let n = scenario.planner.payload_states;
@@ -942,6 +999,83 @@ pub fn plan(scenario: &Scenario, options: &PlanOptions) -> Result<PlanResult, Pl
 
 /// Runs the plan once per reprofiling policy, sharing the wear trajectories (the policy
 /// decides when wheels are turned, not how they wear): the reprofiling study.
+/// A wheel state of a reference trajectory, as `railwear wheel-states` writes it.
+#[derive(Debug, Clone)]
+pub struct ReferenceWheelState {
+    pub vehicle_type: String,
+    /// Index of the vehicle type's start set (distinct initial wheels) in fleet order.
+    pub start_set: usize,
+    /// The distance asked for and the trajectory step's own distance (nearest step), m.
+    pub asked_m: f64,
+    pub distance_m: f64,
+    /// The vehicle's mean wheel (`wheel_positions = "vehicle_mean"`: every position alike).
+    pub profile: Profile,
+}
+
+/// The reference wheel profile of every start set of `scenario` after each distance of
+/// `distances_m`, on the planner's own wheel trajectory: the vehicle-mean wheel (one
+/// profile per vehicle under the mean load of its wheels, as seeds 000 and 002 average
+/// their wear), in the friction collective's most probable state, at the median wear
+/// factor, without turning. For cases that need a fleet's worn wheels (e.g. seed 001's
+/// wheel classes at ≈ 28 000 and ≈ 51 000 km) from railwear's own wheel evolution.
+pub fn reference_wheel_states(
+    scenario: &Scenario,
+    distances_m: &[f64],
+) -> Result<Vec<ReferenceWheelState>, PlannerError> {
+    let mut scenario = scenario.clone();
+    scenario.planner.wheel_positions = WheelPositions::VehicleMean;
+    scenario.planner.rail_wheel_states = 1;
+    let options = PlanOptions {
+        samples: 1,
+        seed: scenario.run.seed,
+        threads: None,
+        shard: Shard::WHOLE,
+        max_minutes: None,
+        progress: false,
+    };
+    let p = prepare(&scenario, &options)?;
+    let t = build_trajectories(&scenario, &p)?;
+    let friction = &scenario.planner.friction;
+    let state = scenario
+        .planner
+        .load_states()
+        .iter()
+        .position(|s| {
+            let best = friction.iter().map(|f| f.1).fold(0.0, f64::max);
+            friction[s.friction].1 == best
+        })
+        .unwrap_or(0);
+    let mut out = Vec::new();
+    for (set, (vehicle_type, _)) in p.start_sets.iter().enumerate() {
+        let mut traj = t.wheels[set][state]
+            .lock()
+            .map_err(|_| PlannerError::Setup("a worker panicked".into()))?;
+        for &asked_m in distances_m {
+            traj.extend_to(asked_m);
+            if let Some(failure) = &traj.failure {
+                return Err(PlannerError::Setup(format!("wheel trajectory: {failure}")));
+            }
+            let step = traj
+                .steps
+                .iter()
+                .min_by(|a, b| {
+                    (a.distance_m - asked_m)
+                        .abs()
+                        .total_cmp(&(b.distance_m - asked_m).abs())
+                })
+                .expect("never empty");
+            out.push(ReferenceWheelState {
+                vehicle_type: scenario.fleet.vehicle_types[*vehicle_type].id.clone(),
+                start_set: set,
+                asked_m,
+                distance_m: step.distance_m,
+                profile: step.profiles[0].clone(),
+            });
+        }
+    }
+    Ok(out)
+}
+
 pub fn plan_policies(
     scenario: &Scenario,
     options: &PlanOptions,
@@ -1166,5 +1300,74 @@ mod tests {
             checked += 1;
         }
         assert_eq!(checked, 2, "both tracks of the line");
+    }
+
+    #[test]
+    fn a_rail_under_two_wheel_states_takes_their_share_weighted_loads() {
+        // Seed 003's w = Σ_j w_j p_j: a rail run against a mix of the new wheels (p 0.3) and
+        // the same wheels after 1000 km of their own reference trajectory (p 0.7) takes, on
+        // every node of both rails, 0.3 × the new wheels' load + 0.7 × the worn wheels'.
+        // Each state is solved on its own (its own warm start); 1e-9 of the largest depth
+        // leaves room for the summation order only.
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let mut s = Scenario::load(&root.join("tests/data/planner/scenario.toml")).unwrap();
+        // The states are given below; the trajectories need not find their own.
+        s.planner.rail_wheel_states = 1;
+        let options = PlanOptions {
+            samples: 1,
+            seed: 7,
+            threads: Some(1),
+            shard: Shard::WHOLE,
+            max_minutes: None,
+            progress: false,
+        };
+        let p = prepare(&s, &options).unwrap();
+        let trajectories = build_trajectories(&s, &p).unwrap();
+        let new = p.start_sets[0].1.clone();
+        let worn = {
+            let mut t = trajectories.wheels[0][0].lock().unwrap();
+            t.extend_to(1000e3);
+            t.steps.last().unwrap().profiles.clone()
+        };
+        assert_ne!(worn, new, "the wheels wore");
+        let spec = p
+            .rail_specs
+            .iter()
+            .find(|r| r.cell.radius_m.is_some_and(|r| r.abs() < 1000.0))
+            .expect("a curved rail");
+        let state = s.planner.load_states()[0];
+        let loads = |states: WheelStates| {
+            let mut t =
+                rail_trajectory(&s, &p, spec, (state, &[&states]), step_settings(&s)).unwrap();
+            let rails = t.steps[0].profiles.clone();
+            t.loads_at(&rails).unwrap().unwrap()
+        };
+        let state = |profiles: &Vec<Profile>, share: f64| RailWheelState {
+            profiles: profiles.clone(),
+            share,
+            approach: Vec::new(),
+        };
+        // The single-state runs keep the other state at share 0, so that every state's solve
+        // starts where it starts in the mix (a worn state from the new one's equilibrium; a
+        // cold start lands within the solver's tolerance of it, ~1e-6 of the loads, which
+        // is not what this test is about).
+        let mixed = loads(vec![state(&new, 0.3), state(&worn, 0.7)]);
+        let only_new = loads(vec![state(&new, 1.0), state(&worn, 0.0)]);
+        let only_worn = loads(vec![state(&new, 0.0), state(&worn, 1.0)]);
+        for r in 0..2 {
+            let peak = mixed[r].max_depth();
+            assert!(peak > 0.0, "rail {r} wears");
+            for (i, d) in mixed[r].depth.iter().enumerate() {
+                let sum = 0.3 * only_new[r].depth[i] + 0.7 * only_worn[r].depth[i];
+                assert!(
+                    (d - sum).abs() <= 1e-9 * peak,
+                    "rail {r} node {i}: {d} vs {sum}"
+                );
+            }
+        }
+        let differs = (0..only_new[0].depth.len()).any(|i| {
+            (only_new[0].depth[i] - only_worn[0].depth[i]).abs() > 1e-3 * mixed[0].max_depth()
+        });
+        assert!(differs, "the two states load the rail differently");
     }
 }

@@ -9,6 +9,7 @@
 //! | load cells from a reference operation sample | [`cells`] |
 //! | wear loads of one cell (steady curving) | [`quasi_static`] |
 //! | reference wheel/rail trajectories = the wear-load cache | [`trajectory`] |
+//! | the own fleet's wheel states the rails wear against | [`rail_wheels`] |
 //! | one Monte Carlo sample | [`sample`] |
 //! | the run: layout, rayon over samples, shards | [`engine`] |
 //! | per-sample records (the partial accumulators) | [`record`] |
@@ -26,6 +27,7 @@ pub mod load_core;
 pub mod partial;
 pub mod prewarm;
 pub mod quasi_static;
+pub mod rail_wheels;
 pub mod record;
 pub mod sample;
 pub mod seeds;

@@ -17,6 +17,8 @@
 //! step_depth = "raw"                       # or "smoothed": what the depth limit bounds
 //! loads = { model = "quasi_static" }       # or { model = "time_domain", realisations = 4 }
 //! payload_states = 1                       # load-factor states per cell (1: the mean)
+//! rail_wheel_states = 3                    # wheel states of the own fleet the rails run
+//!                                          # against (1: the initial wheels only)
 //! cells = "network"                        # or "virtual_track": how wheel cells are binned
 //! smoothing = { method = "gaussian", sigma_mm = 1.0 }  # of each step's depth (or
 //!                                          # moving_average / window_mm, none)
@@ -66,6 +68,17 @@
 //!   conditional mean ([`crate::planner::quasi_static::payload_states`]): the expected wear
 //!   over the payload spread, at `payload_states` times the cost. The operation's own payload
 //!   draws (per run) still carry the rails' tonnage.
+//! * **Rail wheel states** (issue 16): the rails wear against the own fleet's wheels as they
+//!   wear, not against the initial wheels only. Each wheel set's reference trajectory is
+//!   read at `rail_wheel_states` distances spread evenly over the wheels' running life in
+//!   the horizon — from new to the reference operation's mean distance per vehicle over the
+//!   horizon, or to the first reprofiling limit (or interval) if that comes first, after
+//!   which turned wheels start again — and each state's rail loads are weighted by its
+//!   share of the axle passages (trapezoidal weights: a load linear in the distance is
+//!   averaged exactly), as seed 000 Fig. 8 and seed 003's w = Σ_j w_j p_j do. The mix is
+//!   the horizon's mean: a rail's first days see worn wheels in it too (state it when the
+//!   horizon is much longer than a wheel life: there the mix is what the rail sees).
+//!   1 keeps the initial wheels only; other traffic keeps its classes as before.
 //! * **Cells**: the wheels' load cells bin the network's curve pieces by curve band
 //!   (`network`, default) or by the classes of the statistical virtual track of seed 002 §6
 //!   under the scenario's `[virtual_track]` bins (`virtual_track`: each cell on its class's
@@ -120,6 +133,8 @@ pub struct PlannerSpec {
     pub loads: LoadModel,
     #[serde(default)]
     pub payload_states: Option<usize>,
+    #[serde(default)]
+    pub rail_wheel_states: Option<usize>,
     #[serde(default)]
     pub cells: CellSource,
     #[serde(default)]
@@ -323,6 +338,9 @@ pub struct PlannerSettings {
     pub loads: LoadModel,
     /// Payload states per load cell (1: the mean payload).
     pub payload_states: usize,
+    /// Wheel states of each own-fleet wheel set that the rails wear against (1: the initial
+    /// wheels only; [`crate::planner::engine`]'s rail traffic).
+    pub rail_wheel_states: usize,
     pub cells: CellSource,
     /// Smoothing of each step's depth before its removal ([`Smoothing`]).
     pub smoothing: Smoothing,
@@ -349,6 +367,13 @@ const DEFAULT_MAX_RAIL_PASSAGES: f64 = 200_000.0;
 const DEFAULT_GRID_POINTS: usize = 120;
 /// Most payload states: each multiplies the cost of every load cell.
 const MAX_PAYLOAD_STATES: usize = 9;
+
+/// Default number of own-fleet wheel states per rail load (seed 001 §4.4 runs its rails
+/// under three wheel profiles: new, ≈ 28 000 and ≈ 51 000 km, equally weighted).
+const DEFAULT_RAIL_WHEEL_STATES: usize = 3;
+
+/// Largest `rail_wheel_states`: each state multiplies the rails' load evaluations.
+const MAX_RAIL_WHEEL_STATES: usize = 9;
 const DEFAULT_NODES: usize = 300;
 
 impl PlannerSettings {
@@ -441,6 +466,14 @@ impl PlannerSettings {
                 &format!("must be between 1 and {MAX_PAYLOAD_STATES}"),
             ));
         }
+        let rail_wheel_states = spec.rail_wheel_states.unwrap_or(DEFAULT_RAIL_WHEEL_STATES);
+        if !(1..=MAX_RAIL_WHEEL_STATES).contains(&rail_wheel_states) {
+            return Err(err(
+                "rail_wheel_states",
+                rail_wheel_states.to_string(),
+                &format!("must be between 1 and {MAX_RAIL_WHEEL_STATES}"),
+            ));
+        }
         let smoothing = spec.smoothing.unwrap_or_default();
         check_smoothing(&smoothing).map_err(|(key, value)| {
             err(
@@ -463,6 +496,7 @@ impl PlannerSettings {
             step_depth: spec.step_depth,
             loads: spec.loads,
             payload_states,
+            rail_wheel_states,
             cells: spec.cells,
             smoothing,
         })

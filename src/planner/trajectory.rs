@@ -39,6 +39,7 @@
 use crate::contact::ProfileId;
 use crate::planner::load_core::LoadCore;
 use crate::planner::quasi_static::{CellLoads, CurveCase};
+use crate::planner::rail_wheels::RailWheelState;
 use crate::planner::record::{ConvergedByStage, ProfileGrid, StepCounts};
 use crate::planner::settings::{StepDepth, WheelPositions};
 use crate::profile::measures::{radius_loss, rail_wear, wheel_measures};
@@ -297,6 +298,16 @@ fn state_error_m(start: &[Profile], euler: &[Profile], next: &[Profile]) -> Resu
 }
 
 /// A vehicle's current wheel profiles and those its contact tables were built on.
+/// What a cell remembers: its loads of the previous state (its warm start and, for a
+/// failed warm solve, its stand-in), and on its first state the loads of a neighbouring
+/// state (a rail's next wheel state starts from the previous, less worn one's equilibrium:
+/// the continuation along the wheels' wear; if that solve fails from every start, the
+/// state takes the neighbour's loads, counted in `reused` like every other stand-in).
+struct CellMemory<'m> {
+    last_good: &'m mut Option<CellLoads>,
+    neighbour: Option<&'m CellLoads>,
+}
+
 #[derive(Clone, Copy)]
 struct WheelProfiles<'p> {
     current: &'p [Profile],
@@ -315,12 +326,19 @@ fn cell_loads(
     wheels: WheelProfiles,
     rails: &Rails,
     case: &CurveCase,
-    last_good: &mut Option<CellLoads>,
+    memory: CellMemory,
     reused: &mut u64,
     dropped: &mut u64,
 ) -> Result<CellLoads, String> {
     let describe = |e: crate::wear::EvolutionError| format!("{e} (curve R {:.0} m)", case.radius_m);
-    let start = last_good.as_ref().and_then(|l| l.warm.clone());
+    let CellMemory {
+        last_good,
+        neighbour,
+    } = memory;
+    let start = last_good
+        .as_ref()
+        .or(neighbour)
+        .and_then(|l| l.warm.clone());
     let WheelProfiles { current, geometry } = wheels;
     match core.loads_on_geometry(current, geometry, rails, case, false, start.as_ref()) {
         Ok(l) => {
@@ -330,7 +348,7 @@ fn cell_loads(
         // A time-domain run that fails (wheel unloading, flange climb) fails again on the same
         // inputs, and its previous loads are not a stand-in for a physical failure.
         Err(e) if !core.can_settle() => Err(describe(e)),
-        Err(e) => match last_good {
+        Err(e) => match last_good.as_ref().or(neighbour) {
             Some(previous) => {
                 // The update keeps the node count, so the previous loads fit the current
                 // nodes; the state moved by at most one step's depth.
@@ -346,7 +364,9 @@ fn cell_loads(
                         .all(|(l, r)| l.depth.len() == r.len());
                 if fits {
                     *reused += 1;
-                    Ok(previous.clone())
+                    let previous = previous.clone();
+                    *last_good = Some(previous.clone());
+                    Ok(previous)
                 } else {
                     Err(describe(e))
                 }
@@ -369,6 +389,27 @@ fn cell_loads(
             },
         },
     }
+}
+
+/// Follows the equilibrium from `start` (a less worn state's loads) along the intermediate
+/// wheel states of `state.approach`, each solve warm-started from the last that converged;
+/// returns the last converged loads (or `start` if none did). The loads themselves are not
+/// used: only the equilibrium, as the first warm start of `state`'s own solve.
+fn approach(
+    core: &mut LoadCore,
+    state: &RailWheelState,
+    rails: &Rails,
+    case: &CurveCase,
+    start: Option<CellLoads>,
+) -> Option<CellLoads> {
+    let mut last = start;
+    for profiles in &state.approach {
+        let warm = last.as_ref().and_then(|l| l.warm.as_ref());
+        if let Ok(l) = core.loads_on_geometry(profiles, profiles, rails, case, false, warm) {
+            last = Some(l);
+        }
+    }
+    last
 }
 
 /// The mean of a vehicle's wheel loads, for every wheel (`wheel_positions = "vehicle_mean"`;
@@ -462,7 +503,10 @@ impl<'a> WheelTrajectory<'a> {
                 },
                 &cell.rails,
                 &cell.case,
-                &mut self.last_good[c],
+                CellMemory {
+                    last_good: &mut self.last_good[c],
+                    neighbour: None,
+                },
                 &mut self.reused,
                 &mut self.dropped,
             )?;
@@ -918,11 +962,15 @@ pub struct RailStep {
     pub measures: [RailState; 2],
 }
 
-/// One traffic component of a rail: a vehicle type's core and wheels, its axle share.
+/// One traffic component of a rail: a vehicle type's core, the wheel sets it runs on the
+/// rail with their shares of its axle passages, its axle share.
 #[derive(Debug)]
 pub struct RailTraffic<'a> {
     pub core: LoadCore<'a>,
-    pub wheels: Vec<Profile>,
+    /// The wheel sets with their shares of this component's passages (summing to 1): the
+    /// own fleet's wheels at several states of their wear, or one set (other traffic's
+    /// class, or the initial wheels).
+    pub wheel_states: Vec<RailWheelState>,
     /// Cases (e.g. end 1 and end 2 leading) with their shares of this type's passages.
     pub cases: Vec<(CurveCase, f64)>,
     pub axle_share: f64,
@@ -1001,7 +1049,10 @@ impl<'a> RailTrajectory<'a> {
     /// Traffic-weighted loads of both rails in state `profiles`; `None` without traffic.
     /// The traffic's contact tables hold the rails they were built on: the caller drops them
     /// ([`Self::clear_tables`]) whenever the rails change.
-    fn loads_at(&mut self, profiles: &[Profile; 2]) -> Result<Option<[WearLoad; 2]>, String> {
+    pub(crate) fn loads_at(
+        &mut self,
+        profiles: &[Profile; 2],
+    ) -> Result<Option<[WearLoad; 2]>, String> {
         let rails = Rails {
             profiles: profiles.clone(),
             gauge_m: self.gauge_m,
@@ -1010,34 +1061,54 @@ impl<'a> RailTrajectory<'a> {
         let mut total: Option<[WearLoad; 2]> = None;
         let mut slot = 0;
         for t in &mut self.traffic {
-            for (case, share) in &t.cases {
-                self.evaluations += 1;
-                if self.last_good.len() <= slot {
-                    self.last_good.push(None);
-                }
-                let loads = cell_loads(
-                    &mut t.core,
-                    WheelProfiles {
-                        current: &t.wheels,
-                        geometry: &t.wheels,
-                    },
-                    &rails,
-                    case,
-                    &mut self.last_good[slot],
-                    &mut self.reused,
-                    &mut self.dropped,
-                )?;
-                slot += 1;
-                let k = share * t.axle_share;
-                match &mut total {
-                    None => {
-                        let mut r = loads.rails;
-                        r.iter_mut().for_each(|l| scale(l, k));
-                        total = Some(r);
+            let RailTraffic {
+                core,
+                wheel_states,
+                cases,
+                axle_share,
+            } = t;
+            for (case, share) in cases.iter() {
+                // The states run new to worn: each starts from the previous one's
+                // equilibrium until it has one of its own.
+                let mut neighbour: Option<CellLoads> = None;
+                for state in wheel_states.iter() {
+                    self.evaluations += 1;
+                    if self.last_good.len() <= slot {
+                        self.last_good.push(None);
                     }
-                    Some(r) => {
-                        r[0].add_scaled(&loads.rails[0], k);
-                        r[1].add_scaled(&loads.rails[1], k);
+                    if self.last_good[slot].is_none() && neighbour.is_some() {
+                        neighbour = approach(core, state, &rails, case, neighbour);
+                    }
+                    let wheels = &state.profiles;
+                    let loads = cell_loads(
+                        core,
+                        WheelProfiles {
+                            current: wheels,
+                            geometry: wheels,
+                        },
+                        &rails,
+                        case,
+                        CellMemory {
+                            last_good: &mut self.last_good[slot],
+                            neighbour: neighbour.as_ref(),
+                        },
+                        &mut self.reused,
+                        &mut self.dropped,
+                    )?;
+                    slot += 1;
+                    neighbour = Some(loads.clone());
+                    // Seed 003: w = Σ_j w_j p_j over the wheel states, then over the traffic.
+                    let k = share * state.share * *axle_share;
+                    match &mut total {
+                        None => {
+                            let mut r = loads.rails;
+                            r.iter_mut().for_each(|l| scale(l, k));
+                            total = Some(r);
+                        }
+                        Some(r) => {
+                            r[0].add_scaled(&loads.rails[0], k);
+                            r[1].add_scaled(&loads.rails[1], k);
+                        }
                     }
                 }
             }

@@ -427,7 +427,8 @@ pub struct CombinedEvolution {
 
 /// Wheel and rail on their own time scales (seed 000 Fig. 8): in every rail step the wheel
 /// runs `wheel_life_m` from `wheel` (new) on the fixed rail; the rail then takes a step with
-/// the mean of the rail loads of all wheel states, initial to final.
+/// the mean of the rail loads of all wheel states, initial to final, each weighted by its
+/// share of the wheel's life ([`life_mean_rail_load`]).
 pub fn evolve_combined(
     provider: &mut dyn WearLoadProvider,
     wheel: &Profile,
@@ -455,11 +456,12 @@ pub fn evolve_combined(
             let final_load = provider.loads(last, current)?;
             check_load(&final_load.rail, current)?;
             rail_loads.push(final_load.rail);
+            let mean = life_mean_rail_load(&trajectory, &rail_loads);
             // The wheel trajectory of a controlled step's midpoint rail is not kept.
             if kept {
                 wheels.push(trajectory);
             }
-            mean_rail_load(&rail_loads)
+            mean
         },
     )?;
     Ok(CombinedEvolution {
@@ -468,10 +470,21 @@ pub fn evolve_combined(
     })
 }
 
-/// The arithmetic mean of the rail loads of every wheel state w⁰ … wⁿ: "each discrete rail
-/// profile comes in contact, with the same frequency, with each possible wheel profile"
-/// (seed 000 §2.3, Fig. 8; equal frequency holds for constant km steps).
-fn mean_rail_load(loads: &[WearLoad]) -> Result<WearLoad, EvolutionError> {
-    let refs: Vec<(&WearLoad, f64)> = loads.iter().map(|l| (l, 1.0)).collect();
+/// The rail load averaged over the wheel's life: state i's load (one per snapshot of
+/// `trajectory`) weighted by the share of the distance run that it stands for, with the load
+/// taken linear in the distance between states (the trapezoidal rule: weights
+/// (x_{i+1} − x_{i−1})/2, half-intervals at the ends). An axle passes the rail equally often
+/// per kilometre it runs, so these are the states' shares of the axle passages. Seed 000
+/// (§2.3, Fig. 8: "each discrete rail profile comes in contact, with the same frequency, with
+/// each possible wheel profile") takes the arithmetic mean of constant-km states; the
+/// trapezoidal weights agree with it to O(1/n) for constant steps and, unlike it, stay right
+/// when an adaptive strategy makes the wheel's steps unequal.
+fn life_mean_rail_load(
+    trajectory: &[Snapshot],
+    loads: &[WearLoad],
+) -> Result<WearLoad, EvolutionError> {
+    let x: Vec<f64> = trajectory.iter().map(|s| s.amount).collect();
+    let weights = crate::stats::trapezoid_weights(&x);
+    let refs: Vec<(&WearLoad, f64)> = loads.iter().zip(weights).collect();
     WearLoad::weighted_average(&refs).ok_or(EvolutionError::NoWear)
 }
