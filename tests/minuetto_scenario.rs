@@ -228,6 +228,8 @@ fn the_minuetto_scenario_runs_a_day() {
         Scenario::load(&common::networks_dir().join("minuetto_scenario.toml")).unwrap();
     scenario.run.horizon_days = 1;
     scenario.planner.snapshot_days = vec![0.0, 0.5, 1.0];
+    // The wheels are what this test checks: the rails against the initial wheels only.
+    scenario.planner.rail_wheel_states = 1;
     let result = plan(&scenario, &common::one_sample(scenario.run.seed)).unwrap();
     let layout = &result.layout;
     assert_eq!(result.records.len(), 1);

@@ -213,6 +213,18 @@ impl WearLoadProvider for CoupledBand {
     }
 }
 
+/// The depth removed from `rail` at the band centre (y = −10 mm, along the normals), m.
+fn depth_at_band(rail: &Profile, worn: &Profile) -> f64 {
+    let depth = railwear::profile::wear_ops::depth_along_normals(rail, worn);
+    rail.points()
+        .iter()
+        .zip(&depth)
+        .filter(|(p, _)| (p.x + 0.010).abs() < 0.1 * MM)
+        .filter_map(|(_, d)| *d)
+        .next()
+        .unwrap()
+}
+
 #[test]
 fn combined_evolution_averages_the_rail_load_over_the_wheel_life() {
     // Seed 000 Fig. 8: inside every rail step the wheel runs its life from new (3000 km in
@@ -242,15 +254,7 @@ fn combined_evolution_averages_the_rail_load_over_the_wheel_life() {
         );
         assert!((trajectory.last().unwrap().amount - 3000e3).abs() < 1e-6);
     }
-    let depth = railwear::profile::wear_ops::depth_along_normals(&rail, &out.rail[1].profile);
-    let centre = rail
-        .points()
-        .iter()
-        .zip(&depth)
-        .filter(|(p, _)| (p.x + 0.010).abs() < 0.1 * MM)
-        .filter_map(|(_, d)| *d)
-        .next()
-        .unwrap();
+    let centre = depth_at_band(&rail, &out.rail[1].profile);
     // 1 %: the wheel's radius loss at y = −10 mm is measured on a tread sloping ≈ 2°.
     assert!(
         (centre / MM - 0.125).abs() < 0.00125,
@@ -289,15 +293,7 @@ fn combined_evolution_weights_each_wheel_state_by_its_share_of_the_wheel_life() 
         .map(|s| (s.amount / 1e3).round())
         .collect();
     assert_eq!(km, [0.0, 700.0, 1400.0, 2100.0, 2800.0, 3000.0]);
-    let depth = railwear::profile::wear_ops::depth_along_normals(&rail, &out.rail[1].profile);
-    let centre = rail
-        .points()
-        .iter()
-        .zip(&depth)
-        .filter(|(p, _)| (p.x + 0.010).abs() < 0.1 * MM)
-        .filter_map(|(_, d)| *d)
-        .next()
-        .unwrap();
+    let centre = depth_at_band(&rail, &out.rail[1].profile);
     // 0.5 %: the radius loss is read on the sloping tread and the band's peak between nodes
     // (both ≲ 0.1 %, see the test above); the arithmetic mean is 6.7 % away.
     assert!(

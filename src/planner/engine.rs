@@ -1085,6 +1085,16 @@ pub fn plan_policies(
     let prepared = prepare(scenario, options)?;
     let mut scenario = scenario.clone();
     scenario.run.seed = options.seed;
+    let indices: Vec<u32> = options
+        .shard
+        .samples(u64::from(options.samples))
+        .map(|i| i as u32)
+        .collect();
+    if indices.is_empty() {
+        // No sample reads a rail: the wheel states need not be found (they extend every
+        // wheel trajectory over the horizon).
+        scenario.planner.rail_wheel_states = 1;
+    }
     let trajectories = build_trajectories(&scenario, &prepared)?;
     let pool = match options.threads {
         Some(n) => Some(
@@ -1095,11 +1105,6 @@ pub fn plan_policies(
         ),
         None => None,
     };
-    let indices: Vec<u32> = options
-        .shard
-        .samples(u64::from(options.samples))
-        .map(|i| i as u32)
-        .collect();
     let bar = progress_bar(options.progress, (indices.len() * policies.len()) as u64);
     let deadline = options.max_minutes.map(|m| m * 60.0);
     // With a time limit the samples extend the trajectories themselves, so that the limit
@@ -1253,6 +1258,17 @@ mod tests {
         s
     }
 
+    fn one_sample() -> PlanOptions {
+        PlanOptions {
+            samples: 1,
+            seed: 7,
+            threads: Some(1),
+            shard: Shard::WHOLE,
+            max_minutes: None,
+            progress: false,
+        }
+    }
+
     #[test]
     fn an_input_error_names_its_file_once() {
         let file = Path::new("fleets/vehicles/x.toml");
@@ -1269,15 +1285,7 @@ mod tests {
     #[test]
     fn other_traffic_enters_the_rail_mix_with_its_axles_and_classes() {
         let s = scenario_with_other_traffic();
-        let options = PlanOptions {
-            samples: 1,
-            seed: 7,
-            threads: Some(1),
-            shard: Shard::WHOLE,
-            max_minutes: None,
-            progress: false,
-        };
-        let p = prepare(&s, &options).unwrap();
+        let p = prepare(&s, &one_sample()).unwrap();
         let days = s.run.horizon_days as usize;
         let traffic = crate::planner::sample::daily_traffic(&s, &p.reference, days);
         let line = s.network.section_index("L1").unwrap();
@@ -1313,15 +1321,7 @@ mod tests {
         let mut s = Scenario::load(&root.join("tests/data/planner/scenario.toml")).unwrap();
         // The states are given below; the trajectories need not find their own.
         s.planner.rail_wheel_states = 1;
-        let options = PlanOptions {
-            samples: 1,
-            seed: 7,
-            threads: Some(1),
-            shard: Shard::WHOLE,
-            max_minutes: None,
-            progress: false,
-        };
-        let p = prepare(&s, &options).unwrap();
+        let p = prepare(&s, &one_sample()).unwrap();
         let trajectories = build_trajectories(&s, &p).unwrap();
         let new = p.start_sets[0].1.clone();
         let worn = {
