@@ -29,7 +29,9 @@ use crate::planner::cells::{
 use crate::planner::load_core::LoadCore;
 use crate::planner::prewarm::prewarm;
 use crate::planner::quasi_static::{models_at_payload_states, CurveCase, QuasiStaticCore};
-use crate::planner::rail_wheels::{states_of_all, RailWheelState, WheelLife, WheelStates};
+use crate::planner::rail_wheels::{
+    nearest_step, states_of_all, RailWheelState, WheelLife, WheelStates,
+};
 use crate::planner::record::{
     CacheStats, ConvergedByStage, PlanLayout, PlanResult, ProfileGrid, RailInfo, SampleRecord,
     StepCounts, VehicleInfo, WheelClassInfo,
@@ -1036,14 +1038,12 @@ pub fn reference_wheel_states(
     let p = prepare(&scenario, &options)?;
     let t = build_trajectories(&scenario, &p)?;
     let friction = &scenario.planner.friction;
+    let best = friction.iter().map(|f| f.1).fold(0.0, f64::max);
     let state = scenario
         .planner
         .load_states()
         .iter()
-        .position(|s| {
-            let best = friction.iter().map(|f| f.1).fold(0.0, f64::max);
-            friction[s.friction].1 == best
-        })
+        .position(|s| friction[s.friction].1 == best)
         .unwrap_or(0);
     let mut out = Vec::new();
     for (set, (vehicle_type, _)) in p.start_sets.iter().enumerate() {
@@ -1055,15 +1055,7 @@ pub fn reference_wheel_states(
             if let Some(failure) = &traj.failure {
                 return Err(PlannerError::Setup(format!("wheel trajectory: {failure}")));
             }
-            let step = traj
-                .steps
-                .iter()
-                .min_by(|a, b| {
-                    (a.distance_m - asked_m)
-                        .abs()
-                        .total_cmp(&(b.distance_m - asked_m).abs())
-                })
-                .expect("never empty");
+            let step = &traj.steps[nearest_step(&traj, asked_m)];
             out.push(ReferenceWheelState {
                 vehicle_type: scenario.fleet.vehicle_types[*vehicle_type].id.clone(),
                 start_set: set,

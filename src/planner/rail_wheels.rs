@@ -177,7 +177,7 @@ fn life_end_m(t: &mut WheelTrajectory, life: &WheelLife) -> f64 {
 }
 
 /// Index of the step whose distance is nearest to `x_m`.
-fn nearest_step(t: &WheelTrajectory, x_m: f64) -> usize {
+pub fn nearest_step(t: &WheelTrajectory, x_m: f64) -> usize {
     let mut best = 0;
     for (i, s) in t.steps.iter().enumerate() {
         if (s.distance_m - x_m).abs() < (t.steps[best].distance_m - x_m).abs() {
