@@ -10,8 +10,10 @@ use super::CliError;
 use crate::report::output::OutputDir;
 use crate::report::plot::render;
 use crate::report::tables::write_tables;
-use crate::report::validation_report::{validation_figure, validation_markdown, validation_table};
-use crate::validate::{run_sites, ValidationSpec};
+use crate::report::validation_report::{
+    validation_figure, validation_markdown, validation_table, wheel_validation_table,
+};
+use crate::validate::{run_all, ValidationSpec};
 
 /// Smallest accepted `--scale`: 10⁻⁴ (a quick look at 0.9 kt on 8.9 MGT still takes a step).
 const MIN_SCALE: f64 = 1e-4;
@@ -48,7 +50,7 @@ pub fn run(a: &ValidateArgs) -> Result<(), CliError> {
     let bar = if a.quiet {
         indicatif::ProgressBar::hidden()
     } else {
-        indicatif::ProgressBar::new(spec.sites.len() as u64).with_style(
+        indicatif::ProgressBar::new((spec.sites.len() + spec.wheel_sites.len()) as u64).with_style(
             indicatif::ProgressStyle::with_template(
                 "{bar:30} {pos}/{len} sites [{elapsed_precise}] {msg}",
             )
@@ -57,14 +59,21 @@ pub fn run(a: &ValidateArgs) -> Result<(), CliError> {
     };
     bar.enable_steady_tick(std::time::Duration::from_millis(500));
     let started = std::time::Instant::now();
-    let results = run_sites(&spec, a.scale, &|name| {
+    let results = run_all(&spec, a.scale, &|name| {
         bar.set_message(name.to_string());
         bar.inc(1);
     });
     bar.finish_and_clear();
     let results = results?;
     let seconds = started.elapsed().as_secs_f64();
-    write_tables(&out, &[validation_table(&results)], &[])?;
+    write_tables(
+        &out,
+        &[
+            validation_table(&results.sites),
+            wheel_validation_table(&results.wheel_sites),
+        ],
+        &[],
+    )?;
     render(&out.file("validation.svg"), &validation_figure(&results))?;
     out.write(
         "validation.md",
@@ -74,7 +83,7 @@ pub fn run(a: &ValidateArgs) -> Result<(), CliError> {
     eprintln!(
         "wrote {} ({} sites, {seconds:.0} s)",
         done.display(),
-        results.len()
+        results.sites.len() + results.wheel_sites.len()
     );
     Ok(())
 }

@@ -43,7 +43,7 @@ use crate::planner::settings::{CellSource, LoadModel, LoadState, StepDepth, Whee
 use crate::planner::shard::Shard;
 use crate::planner::time_domain::TimeDomainCore;
 use crate::planner::trajectory::{
-    RailTraffic, RailTrajectory, StepSettings, WeightedCell, WheelTrajectory,
+    RailTraffic, RailTrajectory, StepSettings, WeightedCell, WheelState, WheelTrajectory,
 };
 use crate::profile::io::{read_profile, ReadOptions};
 use crate::profile::{Profile, ProfileKind};
@@ -999,8 +999,6 @@ pub fn plan(scenario: &Scenario, options: &PlanOptions) -> Result<PlanResult, Pl
     Ok(results.remove(0))
 }
 
-/// Runs the plan once per reprofiling policy, sharing the wear trajectories (the policy
-/// decides when wheels are turned, not how they wear): the reprofiling study.
 /// A wheel state of a reference trajectory, as `railwear wheel-states` writes it.
 #[derive(Debug, Clone)]
 pub struct ReferenceWheelState {
@@ -1024,6 +1022,75 @@ pub fn reference_wheel_states(
     scenario: &Scenario,
     distances_m: &[f64],
 ) -> Result<Vec<ReferenceWheelState>, PlannerError> {
+    with_reference_trajectories(scenario, |start_sets, trajectories| {
+        let mut out = Vec::new();
+        for (set, (vehicle_type, traj)) in start_sets.iter().zip(trajectories).enumerate() {
+            let mut traj = lock(traj)?;
+            for &asked_m in distances_m {
+                traj.extend_to(asked_m);
+                if let Some(failure) = &traj.failure {
+                    return Err(PlannerError::Setup(format!("wheel trajectory: {failure}")));
+                }
+                let step = &traj.steps[nearest_step(&traj, asked_m)];
+                out.push(ReferenceWheelState {
+                    vehicle_type: vehicle_type.clone(),
+                    start_set: set,
+                    asked_m,
+                    distance_m: step.distance_m,
+                    profile: step.profiles[0].clone(),
+                });
+            }
+        }
+        Ok(out)
+    })
+}
+
+/// The measures of the first start set's reference wheel (as [`reference_wheel_states`]:
+/// vehicle mean, most probable friction state, median wear factor, no turning) at every wear
+/// step, (distance m, state), from new until the first step at which `reached` holds, or
+/// until `max_m`: the distance a fleet's wheels take to reach a limit (seed 002: Sd 22 mm
+/// after ≈ 80 000 km on the Minuetto's mean line).
+pub fn reference_wheel_path(
+    scenario: &Scenario,
+    reached: &dyn Fn(&WheelState) -> bool,
+    max_m: f64,
+) -> Result<Vec<(f64, WheelState)>, PlannerError> {
+    with_reference_trajectories(scenario, |_, trajectories| {
+        let first = trajectories
+            .first()
+            .ok_or_else(|| PlannerError::Setup("the fleet has no wheels to follow".into()))?;
+        let mut traj = lock(first)?;
+        let mut path = Vec::new();
+        let mut k = 0;
+        loop {
+            while traj.steps.len() <= k && traj.failure.is_none() && !traj.stationary {
+                let next_m = traj.steps.last().map_or(0.0, |s| s.distance_m) + 1.0;
+                traj.extend_to(next_m);
+            }
+            if let Some(failure) = &traj.failure {
+                return Err(PlannerError::Setup(format!("wheel trajectory: {failure}")));
+            }
+            let Some(step) = traj.steps.get(k) else {
+                // Stationary: no further wear.
+                return Ok(path);
+            };
+            let state = step.measures[0];
+            path.push((step.distance_m, state));
+            if reached(&state) || step.distance_m >= max_m {
+                return Ok(path);
+            }
+            k += 1;
+        }
+    })
+}
+
+/// Runs `read` on the reference wheel trajectories of `scenario` — per start set (its
+/// vehicle type's id), the trajectory in the friction collective's most probable state,
+/// with every wheel position on the vehicle mean and the rails against one wheel state.
+fn with_reference_trajectories<T>(
+    scenario: &Scenario,
+    read: impl FnOnce(&[String], &[&Mutex<WheelTrajectory<'_>>]) -> Result<T, PlannerError>,
+) -> Result<T, PlannerError> {
     let mut scenario = scenario.clone();
     scenario.planner.wheel_positions = WheelPositions::VehicleMean;
     scenario.planner.rail_wheel_states = 1;
@@ -1045,29 +1112,24 @@ pub fn reference_wheel_states(
         .iter()
         .position(|s| friction[s.friction].1 == best)
         .unwrap_or(0);
-    let mut out = Vec::new();
-    for (set, (vehicle_type, _)) in p.start_sets.iter().enumerate() {
-        let mut traj = t.wheels[set][state]
-            .lock()
-            .map_err(|_| PlannerError::Setup("a worker panicked".into()))?;
-        for &asked_m in distances_m {
-            traj.extend_to(asked_m);
-            if let Some(failure) = &traj.failure {
-                return Err(PlannerError::Setup(format!("wheel trajectory: {failure}")));
-            }
-            let step = &traj.steps[nearest_step(&traj, asked_m)];
-            out.push(ReferenceWheelState {
-                vehicle_type: scenario.fleet.vehicle_types[*vehicle_type].id.clone(),
-                start_set: set,
-                asked_m,
-                distance_m: step.distance_m,
-                profile: step.profiles[0].clone(),
-            });
-        }
-    }
-    Ok(out)
+    let types: Vec<String> = p
+        .start_sets
+        .iter()
+        .map(|(vehicle_type, _)| scenario.fleet.vehicle_types[*vehicle_type].id.clone())
+        .collect();
+    let trajectories: Vec<_> = (0..p.start_sets.len())
+        .map(|set| &t.wheels[set][state])
+        .collect();
+    read(&types, &trajectories)
 }
 
+fn lock<'g, T>(m: &'g Mutex<T>) -> Result<std::sync::MutexGuard<'g, T>, PlannerError> {
+    m.lock()
+        .map_err(|_| PlannerError::Setup("a worker panicked".into()))
+}
+
+/// Runs the plan once per reprofiling policy, sharing the wear trajectories (the policy
+/// decides when wheels are turned, not how they wear): the reprofiling study.
 pub fn plan_policies(
     scenario: &Scenario,
     options: &PlanOptions,
@@ -1176,7 +1238,7 @@ fn cache_stats(t: &Trajectories, scenario: &Scenario, records: &[SampleRecord]) 
     });
     let mut per_state = vec![0u64; scenario.planner.load_states().len()];
     let mut worst_residual: f64 = 0.0;
-    let (mut reused_solves, mut unworn_cells) = (0, 0);
+    let (mut reused_solves, mut unworn_cells, mut continued_solves) = (0, 0, 0);
     let mut converged = ConvergedByStage::default();
     let mut wear_steps = StepCounts::default();
     for (f, c) in wheel_counts.chain(rail_counts) {
@@ -1184,6 +1246,7 @@ fn cache_stats(t: &Trajectories, scenario: &Scenario, records: &[SampleRecord]) 
         worst_residual = worst_residual.max(c.worst_residual);
         reused_solves += c.reused;
         unworn_cells += c.dropped;
+        continued_solves += c.continued;
         converged = converged.merged(&c.converged);
         wear_steps = wear_steps.merged(&c.steps);
     }
@@ -1198,6 +1261,7 @@ fn cache_stats(t: &Trajectories, scenario: &Scenario, records: &[SampleRecord]) 
         worst_residual,
         reused_solves,
         unworn_cells,
+        continued_solves,
         converged,
         wear_steps,
     }

@@ -45,6 +45,24 @@ impl LoadCore<'_> {
         }
     }
 
+    /// One continuation step: the equilibrium on `geometry` and `rails` from `start` alone
+    /// ([`QuasiStaticCore::follow_on_geometry`]); `None` for a time-domain core, which has
+    /// no equilibrium to follow.
+    pub fn follow_on_geometry(
+        &mut self,
+        geometry: &[Profile],
+        rails: &Rails,
+        case: &CurveCase,
+        start: &WarmStart,
+    ) -> Option<Result<WarmStart, EvolutionError>> {
+        match self {
+            LoadCore::QuasiStatic(core) => {
+                Some(core.follow_on_geometry(geometry, rails, case, start))
+            }
+            LoadCore::TimeDomain(_) => None,
+        }
+    }
+
     /// Whether a failed evaluation may succeed when retried with a settling run (Newton's
     /// stalls); a time-domain run is deterministic, so its retry would fail again.
     pub fn can_settle(&self) -> bool {

@@ -335,6 +335,10 @@ pub fn merge_results(parts: Vec<PlanResult>) -> Result<PlanResult, MergeError> {
             .cache
             .unworn_cells
             .saturating_add(part.cache.unworn_cells);
+        merged.cache.continued_solves = merged
+            .cache
+            .continued_solves
+            .saturating_add(part.cache.continued_solves);
         merged.cache.converged = merged.cache.converged.merged(&part.cache.converged);
         merged.cache.wear_steps = merged.cache.wear_steps.merged(&part.cache.wear_steps);
         merged.wall_seconds += part.wall_seconds;

@@ -20,7 +20,7 @@ use crate::operation::LeadingEnd;
 use crate::planner::record::ConvergedByStage;
 use crate::profile::Profile;
 use crate::simulate::{wear_fastsim_options, LocalPatchModel, PatchWear};
-use crate::vehicle::curving::{steady_curving_from, CurvingCase, WarmStart};
+use crate::vehicle::curving::{follow_equilibrium, steady_curving_from, CurvingCase, WarmStart};
 use crate::vehicle::setup::{vehicle_contacts, Rails, TableCache};
 use crate::vehicle::{DynamicsSettings, VehicleModel};
 use crate::wear::accumulate::{PlacedPatch, RunAccumulator};
@@ -267,6 +267,39 @@ impl<'a> QuasiStaticCore<'a> {
         start: Option<&WarmStart>,
     ) -> Result<CellLoads, EvolutionError> {
         self.loads_on_geometry(wheels, wheels, rails, case, allow_settling, start)
+    }
+
+    /// The equilibrium on the contact geometry of `geometry` (fleet order) and `rails`,
+    /// reached by Newton from `start` alone ([`follow_equilibrium`]): one step of a
+    /// continuation along the wear. No wear is computed and the solve is not counted among
+    /// the cell solves (it is an intermediate state, not a load).
+    pub fn follow_on_geometry(
+        &mut self,
+        geometry: &[Profile],
+        rails: &Rails,
+        case: &CurveCase,
+        start: &WarmStart,
+    ) -> Result<WarmStart, EvolutionError> {
+        let CellVehicle {
+            model,
+            settings,
+            contacts,
+        } = cell_vehicle(
+            self.models,
+            geometry,
+            geometry,
+            rails,
+            case,
+            &mut self.cache,
+        )?;
+        let curve = CurvingCase {
+            radius_m: case.radius_m,
+            cant_m: case.cant_m,
+            speed_mps: case.speed_mps,
+        };
+        follow_equilibrium(&model, &contacts, &curve, &settings, start)
+            .map(|s| s.warm_start())
+            .map_err(|e| EvolutionError::Provider(e.to_string()))
     }
 
     /// [`Self::loads`] with the contact geometry of `geometry` (fleet order) and the wear

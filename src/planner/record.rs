@@ -303,6 +303,10 @@ pub struct CacheStats {
     /// Wide-curve cells without an equilibrium, taken as unworn.
     #[serde(default)]
     pub unworn_cells: u64,
+    /// Solves that converged only after following the equilibrium through intermediate
+    /// profiles from the geometry it last converged on (also counted in `converged`).
+    #[serde(default)]
+    pub continued_solves: u64,
     /// Solves that converged, by the stage that got there.
     #[serde(default)]
     pub converged: ConvergedByStage,

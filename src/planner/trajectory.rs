@@ -44,6 +44,7 @@ use crate::planner::record::{ConvergedByStage, ProfileGrid, StepCounts};
 use crate::planner::settings::{StepDepth, WheelPositions};
 use crate::profile::measures::{radius_loss, rail_wear, wheel_measures};
 use crate::profile::{GeometryError, Profile};
+use crate::vehicle::curving::WarmStart;
 use crate::vehicle::setup::Rails;
 use crate::wear::step_control::{decide, measure_gap_m, StepDecision};
 use crate::wear::update::{sizing_load, update_profile, Smoothing, UpdateScratch};
@@ -57,6 +58,9 @@ pub struct SolveCounts {
     pub reused: u64,
     /// Wide-curve cells without an equilibrium, taken as unworn.
     pub dropped: u64,
+    /// Solves that converged only after the profile continuation (counted among the
+    /// converged ones too, by the stage of their last solve).
+    pub continued: u64,
     /// Largest equilibrium residual accepted.
     pub worst_residual: f64,
     /// Solves that converged, by stage.
@@ -182,10 +186,9 @@ pub struct WheelTrajectory<'a> {
     pub stationary: bool,
     pub evaluations: u64,
     /// Solves that failed from every start and took the previous state's loads of their cell.
-    pub reused: u64,
-    /// Wide-curve cells without an equilibrium, taken as unworn.
-    pub dropped: u64,
+    tally: CellTally,
     last_good: Vec<Option<CellLoads>>,
+    converged_on: Vec<Option<ConvergedOn>>,
     scratch: UpdateScratch,
     stepping: Stepping,
     /// `RAILWEAR_TRACE`: per cell of the last evaluation, its radius, its share-weighted
@@ -297,16 +300,60 @@ fn state_error_m(start: &[Profile], euler: &[Profile], next: &[Profile]) -> Resu
     Ok(worst)
 }
 
-/// A vehicle's current wheel profiles and those its contact tables were built on.
 /// What a cell remembers: its loads of the previous state (its warm start and, for a
-/// failed warm solve, its stand-in), and on its first state the loads of a neighbouring
-/// state (a rail's next wheel state starts from the previous, less worn one's equilibrium:
-/// the continuation along the wheels' wear; if that solve fails from every start, the
-/// state takes the neighbour's loads, counted in `reused` like every other stand-in).
+/// failed solve, its stand-in) with the contact geometry they converged on (the start of a
+/// continuation), and on its first state the loads of a neighbouring state (a rail's next
+/// wheel state starts from the previous, less worn one's equilibrium: the continuation
+/// along the wheels' wear; if that solve fails from every start, the state takes the
+/// neighbour's loads, counted in `reused` like every other stand-in).
 struct CellMemory<'m> {
     last_good: &'m mut Option<CellLoads>,
+    converged_on: &'m mut Option<ConvergedOn>,
     neighbour: Option<&'m CellLoads>,
 }
+
+/// The contact geometry (wheels in fleet order, rails left/right of travel) on which a
+/// cell's last equilibrium converged.
+#[derive(Debug, Clone, PartialEq)]
+struct ConvergedOn {
+    wheels: Vec<Profile>,
+    rails: [Profile; 2],
+}
+
+impl ConvergedOn {
+    /// Remembers `wheels` and `rails` (cloning only what changed).
+    fn remember(slot: &mut Option<ConvergedOn>, wheels: &[Profile], rails: &Rails) {
+        match slot {
+            Some(c) if c.wheels.as_slice() == wheels && c.rails == rails.profiles => {}
+            _ => {
+                *slot = Some(ConvergedOn {
+                    wheels: wheels.to_vec(),
+                    rails: rails.profiles.clone(),
+                })
+            }
+        }
+    }
+}
+
+/// What a trajectory's cell solves did besides converging directly.
+#[derive(Debug, Clone, Copy, Default)]
+struct CellTally {
+    /// Failed from every start, the previous (or neighbouring) state's loads taken.
+    reused: u64,
+    /// Wide-curve cells without an equilibrium, taken as unworn.
+    dropped: u64,
+    /// Converged only after the profile continuation ([`continued_loads`]).
+    continued: u64,
+    /// Profile continuations tried (each leaves contact tables of intermediate profiles in
+    /// the core's cache, which the wheel trajectory then drops).
+    continuations_tried: u64,
+}
+
+/// Sub-step counts of the profile continuation, tried in turn: the equilibrium followed
+/// from the last converged geometry to the current one through 1, then 3 intermediate
+/// states (blends of the two, [`Profile::blended`]). Two tries bound the cost of a failure
+/// to four intermediate solves, each with contact tables of its own.
+const CONTINUATION_SUBSTEPS: [usize; 2] = [2, 4];
 
 #[derive(Clone, Copy)]
 struct WheelProfiles<'p> {
@@ -315,24 +362,26 @@ struct WheelProfiles<'p> {
 }
 
 /// Loads of one cell: a Newton solve warm-started from the cell's previous equilibrium, then
-/// from the other flanges and from the centred vehicle; if all stall, the solve fails and the
-/// cell takes its loads of the previous state (profiles one step apart), counted in
-/// `reused`. On the first state: a solve from the centred vehicle, then from a gentler
-/// curve, then with the settling run. (Settling after every failed warm start converges on
-/// most of them but took the default forecast from 74 s to 3 min 37 s, so it is kept for the
-/// first state.)
+/// from the other flanges and from the centred vehicle; if all stall, the equilibrium is
+/// followed from the geometry the previous one converged on to the current one in sub-steps
+/// ([`continued_start`], issue 15: the branch the cell was on, so that a mirrored case takes
+/// the mirrored branch); if that fails too, the solve fails and the cell takes its loads of
+/// the previous state (profiles one step apart), counted in `reused`. On the first state: a
+/// solve from the centred vehicle, then from a gentler curve, then with the settling run.
+/// (Settling after every failed warm start converges on most of them but took the default
+/// forecast from 74 s to 3 min 37 s, so it is kept for the first state.)
 fn cell_loads(
     core: &mut LoadCore,
     wheels: WheelProfiles,
     rails: &Rails,
     case: &CurveCase,
     memory: CellMemory,
-    reused: &mut u64,
-    dropped: &mut u64,
+    tally: &mut CellTally,
 ) -> Result<CellLoads, String> {
     let describe = |e: crate::wear::EvolutionError| format!("{e} (curve R {:.0} m)", case.radius_m);
     let CellMemory {
         last_good,
+        converged_on,
         neighbour,
     } = memory;
     let start = last_good
@@ -340,16 +389,31 @@ fn cell_loads(
         .or(neighbour)
         .and_then(|l| l.warm.clone());
     let WheelProfiles { current, geometry } = wheels;
+    let converged = |l: CellLoads,
+                     last_good: &mut Option<CellLoads>,
+                     converged_on: &mut Option<ConvergedOn>| {
+        ConvergedOn::remember(converged_on, geometry, rails);
+        *last_good = Some(l.clone());
+        l
+    };
     match core.loads_on_geometry(current, geometry, rails, case, false, start.as_ref()) {
-        Ok(l) => {
-            *last_good = Some(l.clone());
-            Ok(l)
-        }
+        Ok(l) => Ok(converged(l, last_good, converged_on)),
         // A time-domain run that fails (wheel unloading, flange climb) fails again on the same
         // inputs, and its previous loads are not a stand-in for a physical failure.
         Err(e) if !core.can_settle() => Err(describe(e)),
         Err(e) => match last_good.as_ref().or(neighbour) {
             Some(previous) => {
+                if let Some(l) = start.as_ref().and_then(|warm| {
+                    let from = converged_on.as_ref()?;
+                    if from.wheels.as_slice() == geometry && from.rails == rails.profiles {
+                        return None;
+                    }
+                    tally.continuations_tried += 1;
+                    continued_loads(core, (current, geometry), rails, case, from, warm)
+                }) {
+                    tally.continued += 1;
+                    return Ok(converged(l, last_good, converged_on));
+                }
                 // The update keeps the node count, so the previous loads fit the current
                 // nodes; the state moved by at most one step's depth.
                 let fits = previous
@@ -363,7 +427,7 @@ fn cell_loads(
                         .zip(&rails.profiles)
                         .all(|(l, r)| l.depth.len() == r.len());
                 if fits {
-                    *reused += 1;
+                    tally.reused += 1;
                     let previous = previous.clone();
                     *last_good = Some(previous.clone());
                     Ok(previous)
@@ -372,15 +436,12 @@ fn cell_loads(
                 }
             }
             None => match core.loads_on_geometry(current, geometry, rails, case, true, None) {
-                Ok(l) => {
-                    *last_good = Some(l.clone());
-                    Ok(l)
-                }
+                Ok(l) => Ok(converged(l, last_good, converged_on)),
                 // Wide curves: independent wheels have almost no lateral guidance there and
                 // Newton may find no equilibrium; their quasi-static wear is negligible
                 // (creepages ∝ 1/R), so the cell is taken as unworn and counted.
                 Err(_) if case.radius_m.abs() >= UNWORN_IF_UNSOLVED_RADIUS_M => {
-                    *dropped += 1;
+                    tally.dropped += 1;
                     let l = CellLoads::zero(current, rails);
                     *last_good = Some(l.clone());
                     Ok(l)
@@ -391,10 +452,55 @@ fn cell_loads(
     }
 }
 
+/// The profile continuation of a failed cell solve: the equilibrium `warm`, converged on the
+/// geometry `from`, followed through blends of `from` and the current geometry
+/// ([`CONTINUATION_SUBSTEPS`]; each intermediate solve from the last alone, so it stays on
+/// the branch), and then the current state's loads solved from the last blend. `None` when
+/// no sub-step count gets through.
+fn continued_loads(
+    core: &mut LoadCore,
+    (current, geometry): (&[Profile], &[Profile]),
+    rails: &Rails,
+    case: &CurveCase,
+    from: &ConvergedOn,
+    warm: &WarmStart,
+) -> Option<CellLoads> {
+    'substeps: for n in CONTINUATION_SUBSTEPS {
+        let mut state = warm.clone();
+        for k in 1..n {
+            let s = k as f64 / n as f64;
+            let wheels: Vec<Profile> = from
+                .wheels
+                .iter()
+                .zip(geometry)
+                .map(|(a, b)| a.blended(b, s))
+                .collect::<Result<_, _>>()
+                .ok()?;
+            let blended_rails = Rails {
+                profiles: [
+                    from.rails[0].blended(&rails.profiles[0], s).ok()?,
+                    from.rails[1].blended(&rails.profiles[1], s).ok()?,
+                ],
+                ..rails.clone()
+            };
+            match core.follow_on_geometry(&wheels, &blended_rails, case, &state)? {
+                Ok(next) => state = next,
+                Err(_) => continue 'substeps,
+            }
+        }
+        if let Ok(l) = core.loads_on_geometry(current, geometry, rails, case, false, Some(&state)) {
+            return Some(l);
+        }
+    }
+    None
+}
+
 /// Follows the equilibrium from `start` (a less worn state's loads) along the intermediate
-/// wheel states of `state.approach`, each solve warm-started from the last that converged;
-/// returns the last converged loads (or `start` if none did). The loads themselves are not
-/// used: only the equilibrium, as the first warm start of `state`'s own solve.
+/// wheel states of `state.approach`, each solve from the last that converged alone
+/// ([`LoadCore::follow_on_geometry`]: no wear computed, not counted among the cell solves);
+/// returns `start` with the last equilibrium reached as its warm start. Only that
+/// equilibrium is used, as the first warm start of `state`'s own solve; the loads stay the
+/// less worn state's (the stand-in if that solve fails).
 fn approach(
     core: &mut LoadCore,
     state: &RailWheelState,
@@ -402,14 +508,16 @@ fn approach(
     case: &CurveCase,
     start: Option<CellLoads>,
 ) -> Option<CellLoads> {
-    let mut last = start;
+    let mut last = start?;
     for profiles in &state.approach {
-        let warm = last.as_ref().and_then(|l| l.warm.as_ref());
-        if let Ok(l) = core.loads_on_geometry(profiles, profiles, rails, case, false, warm) {
-            last = Some(l);
+        let Some(warm) = last.warm.as_ref() else {
+            break;
+        };
+        if let Some(Ok(next)) = core.follow_on_geometry(profiles, rails, case, warm) {
+            last.warm = Some(next);
         }
     }
-    last
+    Some(last)
 }
 
 /// The mean of a vehicle's wheel loads, for every wheel (`wheel_positions = "vehicle_mean"`;
@@ -480,8 +588,8 @@ impl<'a> WheelTrajectory<'a> {
             failure: None,
             stationary: false,
             evaluations: 0,
-            reused: 0,
-            dropped: 0,
+            tally: CellTally::default(),
+            converged_on: vec![None; last_good.len()],
             last_good,
             scratch: UpdateScratch::default(),
             stepping: Stepping::default(),
@@ -493,6 +601,7 @@ impl<'a> WheelTrajectory<'a> {
     /// Share-weighted wheel loads of the vehicle on `wheels`.
     fn loads_at(&mut self, wheels: &[Profile]) -> Result<Vec<WearLoad>, String> {
         let mut total: Option<Vec<WearLoad>> = None;
+        let continuations_before = self.tally.continuations_tried;
         for (c, cell) in self.cells.iter().enumerate() {
             self.evaluations += 1;
             let loads = cell_loads(
@@ -505,10 +614,10 @@ impl<'a> WheelTrajectory<'a> {
                 &cell.case,
                 CellMemory {
                     last_good: &mut self.last_good[c],
+                    converged_on: &mut self.converged_on[c],
                     neighbour: None,
                 },
-                &mut self.reused,
-                &mut self.dropped,
+                &mut self.tally,
             )?;
             if self.trace.steps {
                 self.traced_cells.truncate(c);
@@ -530,6 +639,11 @@ impl<'a> WheelTrajectory<'a> {
                     .zip(&loads)
                     .for_each(|(a, b)| a.add_scaled(b, cell.share)),
             }
+        }
+        if self.tally.continuations_tried != continuations_before {
+            // Drop the intermediate profiles' tables of the continuations.
+            let ids: Vec<ProfileId> = self.geometry.iter().map(ProfileId::of).collect();
+            self.core.retain_tables(&ids);
         }
         let total = total.ok_or_else(|| "no load cells".to_string())?;
         Ok(match self.settings.wheel_positions {
@@ -606,7 +720,7 @@ impl<'a> WheelTrajectory<'a> {
                 next.distance_m / 1e3,
                 self.cells.len(),
                 self.evaluations,
-                self.reused,
+                self.tally.reused,
                 next.measures
                     .iter()
                     .map(|m| m.sd_m)
@@ -783,8 +897,9 @@ impl<'a> WheelTrajectory<'a> {
     pub fn counts(&self) -> SolveCounts {
         SolveCounts {
             evaluations: self.evaluations,
-            reused: self.reused,
-            dropped: self.dropped,
+            reused: self.tally.reused,
+            dropped: self.tally.dropped,
+            continued: self.tally.continued,
             worst_residual: self.core.worst_residual(),
             converged: self.core.converged(),
             steps: self.stepping.counts,
@@ -988,10 +1103,9 @@ pub struct RailTrajectory<'a> {
     pub failure: Option<String>,
     pub stationary: bool,
     pub evaluations: u64,
-    pub reused: u64,
-    /// Wide-curve cells without an equilibrium, taken as unworn.
-    pub dropped: u64,
+    tally: CellTally,
     last_good: Vec<Option<CellLoads>>,
+    converged_on: Vec<Option<ConvergedOn>>,
     scratch: UpdateScratch,
     stepping: Stepping,
 }
@@ -1038,9 +1152,9 @@ impl<'a> RailTrajectory<'a> {
             failure: None,
             stationary: false,
             evaluations: 0,
-            reused: 0,
-            dropped: 0,
+            tally: CellTally::default(),
             last_good: Vec::new(),
+            converged_on: Vec::new(),
             scratch: UpdateScratch::default(),
             stepping: Stepping::default(),
         })
@@ -1075,6 +1189,7 @@ impl<'a> RailTrajectory<'a> {
                     self.evaluations += 1;
                     if self.last_good.len() <= slot {
                         self.last_good.push(None);
+                        self.converged_on.push(None);
                     }
                     if self.last_good[slot].is_none() && neighbour.is_some() {
                         neighbour = approach(core, state, &rails, case, neighbour);
@@ -1090,10 +1205,10 @@ impl<'a> RailTrajectory<'a> {
                         case,
                         CellMemory {
                             last_good: &mut self.last_good[slot],
+                            converged_on: &mut self.converged_on[slot],
                             neighbour: neighbour.as_ref(),
                         },
-                        &mut self.reused,
-                        &mut self.dropped,
+                        &mut self.tally,
                     )?;
                     slot += 1;
                     neighbour = Some(loads.clone());
@@ -1252,8 +1367,9 @@ impl<'a> RailTrajectory<'a> {
     pub fn counts(&self) -> SolveCounts {
         SolveCounts {
             evaluations: self.evaluations,
-            reused: self.reused,
-            dropped: self.dropped,
+            reused: self.tally.reused,
+            dropped: self.tally.dropped,
+            continued: self.tally.continued,
             worst_residual: self
                 .traffic
                 .iter()

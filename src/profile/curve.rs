@@ -306,6 +306,32 @@ impl Profile {
         Self::from_checked(self.kind, points)
     }
 
+    /// The curve a fraction `s` of the way from `self` to `other`, point by point:
+    /// (1 − s)·pᵢ + s·qᵢ. For two states of one profile a wear step apart, which keep the
+    /// update's node count and lie within a step's depth of each other, this is the
+    /// intermediate state of a continuation along the wear (the planner follows a steady
+    /// curving equilibrium through such states when a solve on the new state fails). Equal
+    /// profiles give `self` unchanged (no rounding, so contact tables keyed by the points
+    /// are reused). The kinds and point counts must agree.
+    pub fn blended(&self, other: &Profile, s: f64) -> Result<Profile, GeometryError> {
+        if self == other {
+            return Ok(self.clone());
+        }
+        if self.kind != other.kind || self.points.len() != other.points.len() {
+            return Err(GeometryError::DepthLength {
+                got: other.points.len(),
+                expected: self.points.len(),
+            });
+        }
+        let points = self
+            .points
+            .iter()
+            .zip(&other.points)
+            .map(|(p, q)| p * (1.0 - s) + q * s)
+            .collect();
+        Profile::new_locally_checked(self.kind, points)
+    }
+
     /// The same curve shifted by `offset` (m).
     pub fn translated(&self, offset: Vector2<f64>) -> Profile {
         Self::from_checked(self.kind, self.points.iter().map(|p| p + offset).collect())
@@ -466,6 +492,23 @@ mod tests {
         let mid = p.total_length() / 2.0;
         assert!((p.curvature_at(mid) - 100.0).abs() < 0.5);
         assert!((p.normal_at(mid) - Vector2::new(0.0, 1.0)).norm() < 1e-6);
+    }
+
+    #[test]
+    fn a_blend_of_two_translated_copies_is_the_copy_translated_part_way() {
+        // Independent reference: translation is affine, so blending p and p + d at s gives
+        // p + s·d exactly up to rounding (1e-15 m on 10 mm coordinates).
+        let p = circle_arc(0.010, 50, ProfileKind::Wheel);
+        let d = Vector2::new(3e-4, -2e-4);
+        let q = p.translated(d);
+        let half = p.blended(&q, 0.25).unwrap();
+        for (a, b) in half.points().iter().zip(p.points()) {
+            assert!((a - (b + 0.25 * d)).norm() < 1e-15);
+        }
+        assert_eq!(p.blended(&q, 0.0).unwrap().points(), p.points());
+        assert!(p.blended(&p, 0.5).unwrap() == p);
+        let fewer = circle_arc(0.010, 40, ProfileKind::Wheel);
+        assert!(p.blended(&fewer, 0.5).is_err());
     }
 
     #[test]

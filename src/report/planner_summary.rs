@@ -418,10 +418,18 @@ fn cache_section(s: &mut String, f: &Forecast) {
     }
     let _ = writeln!(
         s,
+        "- of the converged, {} ({} %) got there only after the profile continuation: \
+         every start stalled on the new state, and the equilibrium was followed from the \
+         profiles it last converged on through intermediate profiles;",
+        c.continued_solves,
+        share(c.continued_solves),
+    );
+    let _ = writeln!(
+        s,
         "- 0 stalls accepted: a solve converges below the strict tolerance or fails;\n- {} \
          ({} %) failed from every start (the previous state's equilibrium, the other \
-         flanges, the centred vehicle) and reused their cell's loads of the previous \
-         state;\n- {} wide-curve cells (R ≥ {} m) found no equilibrium and were taken as \
+         flanges, the centred vehicle, the profile continuation) and reused their cell's \
+         loads of the previous state;\n- {} wide-curve cells (R ≥ {} m) found no equilibrium and were taken as \
          unworn;\n- largest equilibrium residual: {} of the vehicle weight.\n",
         c.reused_solves,
         share(c.reused_solves),

@@ -9,10 +9,11 @@ use std::fmt::Write as _;
 
 use super::plot::{Line, LineFigure, LinePanel};
 use super::tables::{ColumnData, Table};
-use crate::validate::SiteResult;
+use crate::validate::{SiteResult, ValidationResults, WheelSiteResult};
 
 /// The markdown report. `scale` < 1 marks a shortened run, which is no validation.
-pub fn validation_markdown(results: &[SiteResult], scale: f64, seconds: f64) -> String {
+pub fn validation_markdown(all: &ValidationResults, scale: f64, seconds: f64) -> String {
+    let results = &all.sites;
     let mut md = String::from("# Field validation\n\n");
     if scale != 1.0 {
         let _ = writeln!(
@@ -51,11 +52,13 @@ pub fn validation_markdown(results: &[SiteResult], scale: f64, seconds: f64) -> 
             );
         }
     }
-    let inside = results.iter().filter(|r| r.within_band()).count();
+    wheel_sites_markdown(&mut md, &all.wheel_sites);
+    let inside = results.iter().filter(|r| r.within_band()).count()
+        + all.wheel_sites.iter().filter(|r| r.within_band()).count();
     let _ = writeln!(
         md,
         "\n{inside} of {} sites within their band; {seconds:.0} s in all.\n",
-        results.len()
+        results.len() + all.wheel_sites.len()
     );
     md.push_str("## Sites\n\n");
     for r in results {
@@ -75,7 +78,85 @@ pub fn validation_markdown(results: &[SiteResult], scale: f64, seconds: f64) -> 
                 .unwrap_or_default()
         );
     }
+    for r in &all.wheel_sites {
+        let _ = writeln!(
+            md,
+            "- **{}**: scenario `{}`, the planner's reference wheel (vehicle mean, most \
+             probable friction state, median wear factor, no turning), {} wear steps, \
+             {:.0} s; measured: {}.{}",
+            r.site.name,
+            r.site.scenario.display(),
+            r.curve.len().saturating_sub(1),
+            r.seconds,
+            r.site.source,
+            r.site
+                .note
+                .as_ref()
+                .map(|n| format!(" {n}"))
+                .unwrap_or_default()
+        );
+    }
     md
+}
+
+/// The wheel sites' table: the distance to the limit, predicted against measured.
+fn wheel_sites_markdown(md: &mut String, wheel_sites: &[WheelSiteResult]) {
+    if wheel_sites.is_empty() {
+        return;
+    }
+    md.push_str(
+        "\nWheel sites: the distance a fleet's wheels run from new until a maintenance \
+         measure reaches its limit, on the planner's reference wheel trajectory of the \
+         site's scenario.\n\n\
+         | site | measure | limit | predicted | measured | predicted/measured | band | in band |\n\
+         |---|---|---|---|---|---|---|---|\n",
+    );
+    for r in wheel_sites {
+        let [lo, hi] = r.site.ratio_band;
+        let predicted = match r.reached_km {
+            Some(km) => format!("{km:.0} km"),
+            None => format!(
+                "not reached by {:.0} km ({:.2} mm there)",
+                r.curve.last().map_or(0.0, |c| c.0),
+                r.curve.last().map_or(f64::NAN, |c| c.1)
+            ),
+        };
+        let _ = writeln!(
+            md,
+            "| {} | {} | {:.2} mm | {predicted} | {:.0} km | {:.3} | {lo:.3}–{hi:.3} | {} |",
+            r.site.name,
+            r.site.measure.label(),
+            r.site.limit_mm,
+            r.site.measured_km,
+            r.ratio(),
+            if r.within_band() { "yes" } else { "**no**" }
+        );
+    }
+}
+
+/// One row per wheel site.
+pub fn wheel_validation_table(wheel_sites: &[WheelSiteResult]) -> Table {
+    let [mut site, mut measure] = [Vec::new(), Vec::new()];
+    let (mut limit, mut predicted, mut measured, mut ratio) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let mut inside = Vec::new();
+    for r in wheel_sites {
+        site.push(r.site.name.clone());
+        measure.push(r.site.measure.label().to_string());
+        limit.push(r.site.limit_mm);
+        predicted.push(r.reached_km.unwrap_or(f64::NAN));
+        measured.push(r.site.measured_km);
+        ratio.push(r.ratio());
+        inside.push(u64::from(r.within_band()));
+    }
+    Table::new("validation_wheels")
+        .with("site", ColumnData::Str(site))
+        .with("measure", ColumnData::Str(measure))
+        .with("limit_mm", ColumnData::F64(limit))
+        .with("predicted_km", ColumnData::F64(predicted))
+        .with("measured_km", ColumnData::F64(measured))
+        .with("ratio", ColumnData::F64(ratio))
+        .with("in_band", ColumnData::U64(inside))
 }
 
 /// One row per measured point.
@@ -111,29 +192,57 @@ pub fn validation_table(results: &[SiteResult]) -> Table {
 
 /// A panel per site: the predicted curve against tonnage, and at each measured point a
 /// vertical bar over its acceptance band (measured × [low, high]).
-pub fn validation_figure(results: &[SiteResult]) -> LineFigure {
+pub fn validation_figure(all: &ValidationResults) -> LineFigure {
+    let mut panels: Vec<LinePanel> = all.sites.iter().map(site_panel).collect();
+    panels.extend(all.wheel_sites.iter().map(wheel_site_panel));
     LineFigure {
-        title: "Field validation: predicted rail wear against tonnage".into(),
-        panels: results
-            .iter()
-            .map(|r| {
-                let [lo, hi] = r.site.ratio_band;
-                let mut lines = vec![Line {
-                    label: "railwear".into(),
-                    points: r.curve.clone(),
-                }];
-                lines.extend(r.points.iter().map(|p| Line {
-                    label: "measured × band".into(),
-                    points: vec![(p.mgt, p.measured * lo), (p.mgt, p.measured * hi)],
-                }));
-                LinePanel {
-                    x_desc: format!("{}: tonnage [MGT]", r.site.name),
-                    y_desc: r.site.quantity.label().into(),
-                    lines,
-                }
-            })
-            .collect(),
+        title: "Field validation: predicted wear against tonnage and distance".into(),
+        panels,
         width: 900,
         panel_height: 240,
+    }
+}
+
+/// A wheel site's panel: the measure against distance, the limit, and the measured
+/// distance's acceptance band drawn along the limit.
+fn wheel_site_panel(r: &WheelSiteResult) -> LinePanel {
+    let [lo, hi] = r.site.ratio_band;
+    let (km, limit) = (r.site.measured_km, r.site.limit_mm);
+    let end = r.curve.last().map_or(km, |c| c.0).max(hi * km);
+    LinePanel {
+        x_desc: format!("{}: distance [km]", r.site.name),
+        y_desc: r.site.measure.label().into(),
+        lines: vec![
+            Line {
+                label: "railwear".into(),
+                points: r.curve.clone(),
+            },
+            Line {
+                label: "limit".into(),
+                points: vec![(0.0, limit), (end, limit)],
+            },
+            Line {
+                label: "measured × band".into(),
+                points: vec![(km * lo, limit), (km * hi, limit)],
+            },
+        ],
+    }
+}
+
+/// A rail site's panel.
+fn site_panel(r: &SiteResult) -> LinePanel {
+    let [lo, hi] = r.site.ratio_band;
+    let mut lines = vec![Line {
+        label: "railwear".into(),
+        points: r.curve.clone(),
+    }];
+    lines.extend(r.points.iter().map(|p| Line {
+        label: "measured × band".into(),
+        points: vec![(p.mgt, p.measured * lo), (p.mgt, p.measured * hi)],
+    }));
+    LinePanel {
+        x_desc: format!("{}: tonnage [MGT]", r.site.name),
+        y_desc: r.site.quantity.label().into(),
+        lines,
     }
 }

@@ -7,6 +7,8 @@
 //!   acceptance bands, sources.
 //! * [`run`]: each site's case with the measured rail tracked, to its last point; predicted
 //!   values at the points by linear interpolation between wear steps.
+//! * [`wheel_site`]: the fleets' measured wheel wear (distance to a limit) on the planner's
+//!   reference wheel trajectory of a bundled scenario.
 //! * The report (`validation.md`, tables, plots) is [`crate::report::validation_report`].
 //!
 //! One parameter set for every site: the case files' coefficients (the seeds' and the
@@ -15,6 +17,8 @@
 
 pub mod run;
 pub mod spec;
+pub mod wheel_site;
 
-pub use run::{run_sites, PointResult, SiteResult, ValidationRunError};
+pub use run::{run_all, run_sites, PointResult, SiteResult, ValidationResults, ValidationRunError};
 pub use spec::{FieldPoint, PointAt, Quantity, Site, ValidationFileError, ValidationSpec};
+pub use wheel_site::{run_wheel_site, WheelMeasure, WheelSite, WheelSiteResult};

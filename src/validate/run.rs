@@ -14,6 +14,7 @@ use std::path::PathBuf;
 use rayon::prelude::*;
 
 use super::spec::{PointAt, Quantity, Site, ValidationSpec};
+use super::wheel_site::{run_wheel_site, WheelSiteResult};
 use crate::profile::MM;
 use crate::simulate::driver::prepare_spec;
 use crate::simulate::{rail_wear_series, CaseSpec, RunMode, SimulateError, SimulationResult};
@@ -85,6 +86,45 @@ pub fn run_sites(
             result
         })
         .collect()
+}
+
+/// Every site's result: the rail sites' and the wheel sites'.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ValidationResults {
+    pub sites: Vec<SiteResult>,
+    pub wheel_sites: Vec<WheelSiteResult>,
+}
+
+/// Runs the rail sites ([`run_sites`]) and the wheel sites
+/// ([`super::wheel_site::run_wheel_site`]) of `spec` side by side.
+pub fn run_all(
+    spec: &ValidationSpec,
+    scale: f64,
+    on_done: &(dyn Fn(&str) + Sync),
+) -> Result<ValidationResults, ValidationRunError> {
+    let (sites, wheel_sites) = rayon::join(
+        || run_sites(spec, scale, on_done),
+        || {
+            spec.wheel_sites
+                .par_iter()
+                .map(|site| {
+                    let result = run_wheel_site(site, scale).map_err(|message| {
+                        ValidationRunError::Measure {
+                            validation: spec.file.clone(),
+                            site: site.name.clone(),
+                            message,
+                        }
+                    });
+                    on_done(&site.name);
+                    result
+                })
+                .collect::<Result<Vec<_>, _>>()
+        },
+    );
+    Ok(ValidationResults {
+        sites: sites?,
+        wheel_sites: wheel_sites?,
+    })
 }
 
 fn run_site(

@@ -16,6 +16,9 @@
 //! measured = 35.0                       # in the quantity's unit
 //! ```
 //!
+//! Wheel sites (`[[wheel_site]]`, the distance a fleet's wheels take to a limit) are
+//! described in [`super::wheel_site`].
+//!
 //! Units as in the keys; every bad value is an error naming the file, the key and the value.
 
 use std::path::{Path, PathBuf};
@@ -102,6 +105,8 @@ pub struct Site {
 pub struct ValidationSpec {
     pub file: PathBuf,
     pub sites: Vec<Site>,
+    /// The fleets' measured wheel wear ([`super::wheel_site`]).
+    pub wheel_sites: Vec<super::wheel_site::WheelSite>,
 }
 
 /// A validation file that cannot be used.
@@ -123,7 +128,10 @@ pub enum ValidationFileError {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct FileSpec {
+    #[serde(default)]
     site: Vec<SiteSpec>,
+    #[serde(default)]
+    wheel_site: Vec<super::wheel_site::WheelSiteSpec>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -169,11 +177,11 @@ impl ValidationSpec {
                 value,
                 requirement: requirement.into(),
             };
-        if spec.site.is_empty() || spec.site.len() > MAX_SITES {
+        if (spec.site.is_empty() && spec.wheel_site.is_empty()) || spec.site.len() > MAX_SITES {
             return Err(invalid(
                 "site".into(),
                 spec.site.len().to_string(),
-                "give 1 to 100 [[site]] tables",
+                "give 1 to 100 [[site]] tables (or at least one [[wheel_site]])",
             ));
         }
         let sites = spec
@@ -182,9 +190,23 @@ impl ValidationSpec {
             .enumerate()
             .map(|(i, s)| site(i, s, &base, &invalid))
             .collect::<Result<Vec<_>, _>>()?;
+        if spec.wheel_site.len() > MAX_SITES {
+            return Err(invalid(
+                "wheel_site".into(),
+                spec.wheel_site.len().to_string(),
+                "give at most 100 [[wheel_site]] tables",
+            ));
+        }
+        let wheel_sites = spec
+            .wheel_site
+            .into_iter()
+            .enumerate()
+            .map(|(i, s)| super::wheel_site::wheel_site(file, i, s, &base))
+            .collect::<Result<Vec<_>, _>>()?;
         Ok(Self {
             file: file.to_path_buf(),
             sites,
+            wheel_sites,
         })
     }
 }

@@ -325,6 +325,34 @@ pub fn steady_curving_from(
     allow_settling: bool,
     start: Option<&WarmStart>,
 ) -> Result<CurvingSolution, DynamicsError> {
+    let plan = |warm: bool| Attempt::plan(warm, allow_settling);
+    solve_with_plan(model, contacts, case, settings, plan, start)
+}
+
+/// The equilibrium reached by Newton from `start` alone — no mirrored, cold or settled
+/// start: the branch that `start` lies on, followed to a nearby state (a continuation step;
+/// a stall is an error, as everywhere).
+pub fn follow_equilibrium(
+    model: &VehicleModel,
+    contacts: &VehicleContacts,
+    case: &CurvingCase,
+    settings: &DynamicsSettings,
+    start: &WarmStart,
+) -> Result<CurvingSolution, DynamicsError> {
+    let plan = |_: bool| -> &'static [Attempt] { &[Attempt::Warm] };
+    solve_with_plan(model, contacts, case, settings, plan, Some(start))
+}
+
+/// The starts of `plan` (given whether a usable warm start exists) tried in turn until
+/// Newton converges ([`steady_curving_from`]).
+fn solve_with_plan(
+    model: &VehicleModel,
+    contacts: &VehicleContacts,
+    case: &CurvingCase,
+    settings: &DynamicsSettings,
+    plan: impl Fn(bool) -> &'static [Attempt],
+    warm: Option<&WarmStart>,
+) -> Result<CurvingSolution, DynamicsError> {
     DynamicsError::positive("curve radius |R| (m)", case.radius_m.abs())?;
     DynamicsError::positive("speed (m/s)", case.speed_mps)?;
     let mut settings = settings.clone();
@@ -332,9 +360,9 @@ pub fn steady_curving_from(
     let (track, station) = arc_track(model, case, 0.0)?;
     let mut solver = Newton::new(model, contacts, &track, settings.clone(), station)?;
     let n = solver.system.layout.positions;
-    let warm = start.filter(|w| w.positions.len() == n);
+    let warm = warm.filter(|w| w.positions.len() == n);
     let mut last_error = None;
-    for &attempt in Attempt::plan(warm.is_some(), allow_settling) {
+    for &attempt in plan(warm.is_some()) {
         // Each start's Levenberg–Marquardt begins from its own best iterate.
         solver.best = None;
         let found = match attempt {
