@@ -99,6 +99,16 @@ fn threads_and_shards_give_identical_reports() {
         .map(|m| m.sd_m)
         .fold(f64::INFINITY, f64::min);
     assert!(worst < 32.4e-3, "worst Sd {worst}");
+    // Every cell solve ends one way (issue 15): converged (by stage), failed and reused, or
+    // a wide-curve cell taken as unworn; the intermediate solves of a continuation are not
+    // cell solves, and a continued solve is one of the converged.
+    let c = one.cache;
+    assert_eq!(
+        c.converged.total() + c.reused_solves + c.unworn_cells,
+        c.computed,
+        "{c:?}"
+    );
+    assert!(c.continued_solves <= c.converged.total());
 }
 
 /// A preventive interval of 150 km: every vehicle is turned when its km since turning reach

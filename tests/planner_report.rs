@@ -10,8 +10,8 @@ use railwear::planner::partial::{read_partial, write_partial, PARTIAL_FILE_NAME}
 use railwear::planner::record::{
     CacheStats, ConvergedByStage, PlanLayout, PlanResult, ProfileGrid, RailInfo, RailMeasureRow,
     RailObservation, SampleFailure, SampleOutcome, SampleOutput, SampleRecord, SampledInputs,
-    StepCounts, TimeToLimitRow, TurningRow, VehicleInfo, WheelClassInfo, WheelMeasureRow,
-    WheelObservation,
+    SeizureWatch, StepCounts, TimeToLimitRow, TurningRow, VehicleInfo, WheelClassInfo,
+    WheelMeasureRow, WheelObservation,
 };
 use railwear::planner::step_check::{MeasurePair, StepCheck};
 use railwear::planner::{merge_results, MergeError, Shard};
@@ -817,7 +817,7 @@ fn one_and_two_threads_give_identical_bytes() {
 /// The summary states what the steady-curving solves did (issue 15: no stall accepted
 /// silently): every count of the cache statistics, and each stall count as a share of all
 /// solves (recounted here: 11 of 250 is 4.4 %, 7 of 250 is 2.8 %, the 230 converged 92.0 %,
-/// 200 warm 80.0 %, 1 settled 0.4 %).
+/// 200 warm 80.0 %, 1 settled 0.4 %, 3 after the profile continuation 1.2 %).
 #[test]
 fn the_summary_counts_the_solves_by_outcome() {
     let mut result = whole();
@@ -827,6 +827,7 @@ fn the_summary_counts_the_solves_by_outcome() {
         worst_residual: 3.2e-9,
         reused_solves: 7,
         unworn_cells: 2,
+        continued_solves: 3,
         converged: ConvergedByStage {
             warm: 200,
             other_flanges: 11,
@@ -840,6 +841,13 @@ fn the_summary_counts_the_solves_by_outcome() {
             rejected: 9,
             over_tolerance: 1,
             largest_error_m: 2.5e-5,
+        },
+        seizure: SeizureWatch {
+            local_steps: 40,
+            largest_share: 0.873,
+            patches: 900,
+            high_pressure_patches: 12,
+            growing_trajectories: 2,
         },
     };
     let files = forecast_files(&result, "solve-counts");
@@ -860,7 +868,31 @@ fn the_summary_counts_the_solves_by_outcome() {
     );
     assert!(summary.contains("- 2 wide-curve cells"), "{summary}");
     assert!(
+        summary.contains(
+            "- of the converged, 3 (1.2 %) got there only after the profile continuation"
+        ),
+        "{summary}"
+    );
+    assert!(
         summary.contains("3.2e-9 of the vehicle weight"),
+        "{summary}"
+    );
+    // The seizure watch: the largest share, the high-pressure patches, the flag.
+    assert!(
+        summary.contains("## Seizure region and contact pressure"),
+        "{summary}"
+    );
+    assert!(
+        summary.contains("Over the 40 wear steps under the Archard map"),
+        "{summary}"
+    );
+    assert!(
+        summary.contains("seizure region (p ≥ 0.8 H) was 87.3 %"),
+        "{summary}"
+    );
+    assert!(summary.contains("12 of the 900 patches"), "{summary}");
+    assert!(
+        summary.contains("**Flagged: in 2 trajectories"),
         "{summary}"
     );
     // The wear steps: taken, retried, taken above the tolerance, the largest estimate.

@@ -19,8 +19,8 @@ use crate::report::plot::{render, Line, LineFigure, LinePanel};
 use crate::report::profile_plot::{plot_profiles, LabelledProfile};
 use crate::report::tables::{write_tables, ColumnData, Table};
 use crate::simulate::{
-    prepare, rail_wear_series, PreparedCase, PressureDiagnostics, ProviderCall, SimulationResult,
-    HIGH_PRESSURE_FACTOR,
+    growing_seizure_run, prepare, rail_wear_series, PreparedCase, PressureDiagnostics,
+    ProviderCall, SimulationResult, HIGH_PRESSURE_FACTOR,
 };
 use crate::wear::Snapshot;
 
@@ -204,26 +204,11 @@ fn per_evaluation(log: &[ProviderCall], figure: impl Fn(&PressureDiagnostics) ->
         .join(" ")
 }
 
-/// The length of the run of strict increases of the seizure share that ends at the last
-/// evaluation, if it is at least [`GROWING_EVALUATIONS`] long and the share at least doubled
-/// over it.
+/// [`growing_seizure_run`] over the evaluations' seizure shares.
 fn growing_run(log: &[ProviderCall]) -> Option<usize> {
     let shares: Vec<f64> = log.iter().map(|c| c.pressure.seizure_share()).collect();
-    let mut run = 0;
-    for w in shares.windows(2).rev() {
-        if w[1] > w[0] {
-            run += 1;
-        } else {
-            break;
-        }
-    }
-    let first = shares.len().checked_sub(run + 1)?;
-    (run >= GROWING_EVALUATIONS && shares[shares.len() - 1] >= 2.0 * shares[first]).then_some(run)
+    growing_seizure_run(&shares)
 }
-
-/// Consecutive growing evaluations that raise the flag: three, so that one or two steps of a
-/// contact moving onto a new band do not.
-const GROWING_EVALUATIONS: usize = 3;
 
 /// Every snapshot's points as a table: step, amount, point index, arc length, y, z (mm).
 fn profiles_table(name: &str, snapshots: &[Snapshot], amount_column: &str, scale: f64) -> Table {
@@ -427,44 +412,4 @@ fn write_rail(
     };
     render(&out.file(&format!("measures_{name}.svg")), &figure)?;
     profile_plot(out, name, snapshots, "MGT", mgt_per_passage)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn log(shares: &[f64]) -> Vec<ProviderCall> {
-        shares
-            .iter()
-            .map(|&share| ProviderCall {
-                dynamics_runs: 1,
-                contact_records: 1,
-                seconds: 0.0,
-                pressure: PressureDiagnostics {
-                    volume: 1.0,
-                    seizure_volume: share,
-                    patches: 1,
-                    high_pressure_patches: 0,
-                    narrow_patches: 0,
-                    tracked_volume: 1.0,
-                    narrow_volume: 0.0,
-                },
-            })
-            .collect()
-    }
-
-    /// The flag: three or more strict increases ending at the last evaluation, over which the
-    /// share at least doubled (recounted by hand for each case).
-    #[test]
-    fn a_share_growing_step_after_step_is_flagged() {
-        assert_eq!(growing_run(&log(&[0.1, 0.2, 0.3, 0.5])), Some(3));
-        assert_eq!(growing_run(&log(&[0.4, 0.1, 0.2, 0.3, 0.5])), Some(3));
-        // Two increases only.
-        assert_eq!(growing_run(&log(&[0.1, 0.2, 0.15, 0.2, 0.4])), None);
-        // Growing but not doubled (0.10 → 0.13).
-        assert_eq!(growing_run(&log(&[0.1, 0.11, 0.12, 0.13])), None);
-        // Falling at the end.
-        assert_eq!(growing_run(&log(&[0.1, 0.2, 0.3, 0.5, 0.4])), None);
-        assert_eq!(growing_run(&log(&[])), None);
-    }
 }

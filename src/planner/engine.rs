@@ -34,7 +34,7 @@ use crate::planner::rail_wheels::{
 };
 use crate::planner::record::{
     CacheStats, ConvergedByStage, PlanLayout, PlanResult, ProfileGrid, RailInfo, SampleRecord,
-    StepCounts, VehicleInfo, WheelClassInfo,
+    SeizureWatch, StepCounts, VehicleInfo, WheelClassInfo,
 };
 use crate::planner::sample::{
     draw_load_state, other_traffic_tracks, run_sample, SampleContext, Trajectories,
@@ -1241,6 +1241,7 @@ fn cache_stats(t: &Trajectories, scenario: &Scenario, records: &[SampleRecord]) 
     let (mut reused_solves, mut unworn_cells, mut continued_solves) = (0, 0, 0);
     let mut converged = ConvergedByStage::default();
     let mut wear_steps = StepCounts::default();
+    let mut seizure = SeizureWatch::default();
     for (f, c) in wheel_counts.chain(rail_counts) {
         per_state[f] += c.evaluations;
         worst_residual = worst_residual.max(c.worst_residual);
@@ -1249,6 +1250,7 @@ fn cache_stats(t: &Trajectories, scenario: &Scenario, records: &[SampleRecord]) 
         continued_solves += c.continued;
         converged = converged.merged(&c.converged);
         wear_steps = wear_steps.merged(&c.steps);
+        seizure = seizure.merged(&c.seizure);
     }
     let computed: u64 = per_state.iter().sum();
     let requests: u64 = records
@@ -1264,6 +1266,7 @@ fn cache_stats(t: &Trajectories, scenario: &Scenario, records: &[SampleRecord]) 
         continued_solves,
         converged,
         wear_steps,
+        seizure,
     }
 }
 

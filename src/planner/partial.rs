@@ -341,6 +341,7 @@ pub fn merge_results(parts: Vec<PlanResult>) -> Result<PlanResult, MergeError> {
             .saturating_add(part.cache.continued_solves);
         merged.cache.converged = merged.cache.converged.merged(&part.cache.converged);
         merged.cache.wear_steps = merged.cache.wear_steps.merged(&part.cache.wear_steps);
+        merged.cache.seizure = merged.cache.seizure.merged(&part.cache.seizure);
         merged.wall_seconds += part.wall_seconds;
         merged.records.extend(part.records);
     }

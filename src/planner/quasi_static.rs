@@ -19,7 +19,10 @@ use crate::fleet::VehicleType;
 use crate::operation::LeadingEnd;
 use crate::planner::record::ConvergedByStage;
 use crate::profile::Profile;
-use crate::simulate::{wear_fastsim_options, LocalPatchModel, PatchWear};
+use crate::simulate::{
+    seizure_pressure_of, wear_fastsim_options, LocalPatchModel, PatchPlace, PatchWear,
+    PressureDiagnostics,
+};
 use crate::vehicle::curving::{follow_equilibrium, steady_curving_from, CurvingCase, WarmStart};
 use crate::vehicle::setup::{vehicle_contacts, Rails, TableCache};
 use crate::vehicle::{DynamicsSettings, VehicleModel};
@@ -173,6 +176,8 @@ pub struct CellLoads {
     /// The equilibrium (a warm start for the next state of the same cell); `None` for a
     /// cell taken as unworn.
     pub warm: Option<WarmStart>,
+    /// The patches' seizure share and high-pressure count (issue 15), volumes per metre run.
+    pub pressure: PressureDiagnostics,
 }
 
 impl CellLoads {
@@ -188,6 +193,7 @@ impl CellLoads {
                 WearLoad::zero(LoadBasis::PerAxlePassage, rails.profiles[1].len()),
             ],
             warm: None,
+            pressure: PressureDiagnostics::default(),
         }
     }
 }
@@ -352,8 +358,13 @@ impl<'a> QuasiStaticCore<'a> {
                     .iter()
                     .filter(|r| r.wheelset == p && r.side == Some(side));
                 let law = self.law.on_rail(case.lubrication[side.index()]);
+                let place = PatchPlace {
+                    seizure_pressure: seizure_pressure_of(&law),
+                    tracked_node_spacing: None,
+                };
                 for r in patches {
                     self.patch.compute(&law, &local, settings.material, r)?;
+                    out.pressure.add_patch(&self.patch, r, r.share, place);
                     acc.add_patch(&PlacedPatch {
                         strips: &self.patch.strips,
                         s_wheel: r.s_wheel_m,

@@ -313,6 +313,9 @@ pub struct CacheStats {
     /// What the wear steps of the reference trajectories did.
     #[serde(default)]
     pub wear_steps: StepCounts,
+    /// Seizure share and high-pressure patches over those steps (issue 15).
+    #[serde(default)]
+    pub seizure: SeizureWatch,
 }
 
 /// The wear steps of trajectories: taken, retried shorter by the step control, and taken
@@ -335,6 +338,58 @@ impl StepCounts {
             rejected: self.rejected.saturating_add(other.rejected),
             over_tolerance: self.over_tolerance.saturating_add(other.over_tolerance),
             largest_error_m: self.largest_error_m.max(other.largest_error_m),
+        }
+    }
+}
+
+/// Issue 15's watch on numerical feedback through the profile, over the wear steps of the
+/// reference trajectories: the share of each step's worn volume that comes from the Archard
+/// map's seizure region (p ≥ 0.8 H, coefficient k4), the patches whose peak Hertz pressure
+/// p0 exceeds 1.5 × 0.8 H, and the trajectories whose seizure share grew in each of their
+/// last steps ([`crate::simulate::growing_seizure_run`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct SeizureWatch {
+    /// Wear steps whose loads came from a local law (the seizure share is defined).
+    pub local_steps: u64,
+    /// Largest seizure share of a step's worn volume (0–1).
+    pub largest_share: f64,
+    /// Patches in all steps' loads, and those above 1.5 × 0.8 H.
+    pub patches: u64,
+    pub high_pressure_patches: u64,
+    /// Trajectories whose seizure share grew in each of their last steps and doubled.
+    pub growing_trajectories: u64,
+}
+
+impl SeizureWatch {
+    /// The watch over one trajectory's steps (their loads' diagnostics, in order).
+    pub fn of_steps(steps: &[crate::simulate::PressureDiagnostics]) -> Self {
+        let shares: Vec<f64> = steps.iter().map(|p| p.seizure_share()).collect();
+        Self {
+            local_steps: shares.iter().filter(|s| s.is_finite()).count() as u64,
+            largest_share: shares
+                .iter()
+                .filter(|s| s.is_finite())
+                .fold(0.0, |a, &b| a.max(b)),
+            patches: steps.iter().map(|p| p.patches as u64).sum(),
+            high_pressure_patches: steps.iter().map(|p| p.high_pressure_patches as u64).sum(),
+            growing_trajectories: u64::from(
+                crate::simulate::growing_seizure_run(&shares).is_some(),
+            ),
+        }
+    }
+
+    /// Two watches together (counts summed, the larger share).
+    pub fn merged(&self, other: &Self) -> Self {
+        Self {
+            local_steps: self.local_steps.saturating_add(other.local_steps),
+            largest_share: self.largest_share.max(other.largest_share),
+            patches: self.patches.saturating_add(other.patches),
+            high_pressure_patches: self
+                .high_pressure_patches
+                .saturating_add(other.high_pressure_patches),
+            growing_trajectories: self
+                .growing_trajectories
+                .saturating_add(other.growing_trajectories),
         }
     }
 }
@@ -418,4 +473,44 @@ pub struct PlanResult {
     pub cache: CacheStats,
     /// Wall time of the sampling, s (not part of any table, so runs stay byte-identical).
     pub wall_seconds: f64,
+}
+
+#[cfg(test)]
+mod seizure_watch_tests {
+    use super::SeizureWatch;
+    use crate::simulate::PressureDiagnostics;
+
+    fn step(volume: f64, seizure: f64, patches: usize, high: usize) -> PressureDiagnostics {
+        PressureDiagnostics {
+            volume,
+            seizure_volume: seizure,
+            patches,
+            high_pressure_patches: high,
+            ..Default::default()
+        }
+    }
+
+    /// Recounted by hand: shares 0.1, 0.25, 0.4, 0.6 (three rises, 0.6 ≥ 2 × 0.1: flagged),
+    /// a step without local wear (NaN share) not counted; 4 + 5 + 6 + 7 + 3 patches.
+    #[test]
+    fn the_watch_counts_steps_patches_and_flags_a_growing_share() {
+        let steps = [
+            step(0.0, 0.0, 3, 0),
+            step(1.0, 0.1, 4, 0),
+            step(2.0, 0.5, 5, 1),
+            step(1.0, 0.4, 6, 2),
+            step(1.0, 0.6, 7, 3),
+        ];
+        let w = SeizureWatch::of_steps(&steps);
+        assert_eq!(w.local_steps, 4);
+        assert!((w.largest_share - 0.6).abs() < 1e-15);
+        assert_eq!((w.patches, w.high_pressure_patches), (25, 6));
+        assert_eq!(w.growing_trajectories, 1);
+        // A share that falls at the end is not flagged; merging sums counts, keeps the max.
+        let calm = SeizureWatch::of_steps(&steps[..4].iter().rev().cloned().collect::<Vec<_>>());
+        assert_eq!(calm.growing_trajectories, 0);
+        let both = w.merged(&calm);
+        assert_eq!((both.local_steps, both.growing_trajectories), (7, 1));
+        assert!((both.largest_share - 0.6).abs() < 1e-15);
+    }
 }

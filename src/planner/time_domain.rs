@@ -33,7 +33,10 @@ use crate::network::{IrregularitySource, Network};
 use crate::planner::quasi_static::{cell_vehicle, fleet_wheel, CellLoads, CellVehicle, CurveCase};
 use crate::planner::settings::TimeDomainSettings;
 use crate::profile::Profile;
-use crate::simulate::{wear_fastsim_options, LocalPatchModel, PatchWear};
+use crate::simulate::{
+    seizure_pressure_of, wear_fastsim_options, LocalPatchModel, PatchPlace, PatchWear,
+    PressureDiagnostics,
+};
 use crate::track::{
     irregularity_rng, load_irregularity_csv, ElementSpec, Irregularities, IrregularityGenerator,
     Section, SectionSpec,
@@ -222,14 +225,21 @@ impl<'a> TimeDomainCore<'a> {
         let laws = case.lubrication.map(|l| self.law.on_rail(l));
         let step = self.settings.sample_step_m;
         let mut last_sample = f64::NAN;
+        let (mut pressure, mut run_m) = (PressureDiagnostics::default(), 0.0);
         for r in records {
             if r.distance_m != last_sample {
                 acc.iter_mut().for_each(|a| a.add_distance(step));
+                run_m += step;
                 last_sample = r.distance_m;
             }
             let Some(side) = r.side else { continue };
             self.patch
                 .compute(&laws[side.index()], &local, material, r)?;
+            let place = PatchPlace {
+                seizure_pressure: seizure_pressure_of(&laws[side.index()]),
+                tracked_node_spacing: None,
+            };
+            pressure.add_patch(&self.patch, r, r.share * step, place);
             let w = fleet_wheel(axles, r.wheelset, side, case.leading);
             acc[w].add_patch(&PlacedPatch {
                 strips: &self.patch.strips,
@@ -241,6 +251,9 @@ impl<'a> TimeDomainCore<'a> {
             });
         }
         let mut out = CellLoads::zero(wheels, rails);
+        // Volumes per metre run, as the steady-curving core's.
+        out.pressure
+            .add_scaled(&pressure, if run_m > 0.0 { 1.0 / run_m } else { 0.0 });
         for (w, (a, side)) in acc.into_iter().zip(sides).enumerate() {
             let (wheel, rail) = a.finish().ok_or(EvolutionError::NoWear)?;
             out.wheels[w] = wheel;

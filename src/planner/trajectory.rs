@@ -40,10 +40,11 @@ use crate::contact::ProfileId;
 use crate::planner::load_core::LoadCore;
 use crate::planner::quasi_static::{CellLoads, CurveCase};
 use crate::planner::rail_wheels::RailWheelState;
-use crate::planner::record::{ConvergedByStage, ProfileGrid, StepCounts};
+use crate::planner::record::{ConvergedByStage, ProfileGrid, SeizureWatch, StepCounts};
 use crate::planner::settings::{StepDepth, WheelPositions};
 use crate::profile::measures::{radius_loss, rail_wear, wheel_measures};
 use crate::profile::{GeometryError, Profile};
+use crate::simulate::PressureDiagnostics;
 use crate::vehicle::curving::WarmStart;
 use crate::vehicle::setup::Rails;
 use crate::wear::step_control::{decide, measure_gap_m, StepDecision};
@@ -67,6 +68,8 @@ pub struct SolveCounts {
     pub converged: ConvergedByStage,
     /// The trajectory's wear steps.
     pub steps: StepCounts,
+    /// Seizure share and high-pressure patches of its steps' loads.
+    pub seizure: SeizureWatch,
 }
 
 /// Maintenance measures of a wheel state, m.
@@ -189,6 +192,9 @@ pub struct WheelTrajectory<'a> {
     tally: CellTally,
     last_good: Vec<Option<CellLoads>>,
     converged_on: Vec<Option<ConvergedOn>>,
+    /// The diagnostics of the last `loads_at`, and of each step's start loads.
+    last_pressure: PressureDiagnostics,
+    pressure_log: Vec<PressureDiagnostics>,
     scratch: UpdateScratch,
     stepping: Stepping,
     /// `RAILWEAR_TRACE`: per cell of the last evaluation, its radius, its share-weighted
@@ -590,6 +596,8 @@ impl<'a> WheelTrajectory<'a> {
             evaluations: 0,
             tally: CellTally::default(),
             converged_on: vec![None; last_good.len()],
+            last_pressure: PressureDiagnostics::default(),
+            pressure_log: Vec::new(),
             last_good,
             scratch: UpdateScratch::default(),
             stepping: Stepping::default(),
@@ -602,6 +610,7 @@ impl<'a> WheelTrajectory<'a> {
     fn loads_at(&mut self, wheels: &[Profile]) -> Result<Vec<WearLoad>, String> {
         let mut total: Option<Vec<WearLoad>> = None;
         let continuations_before = self.tally.continuations_tried;
+        self.last_pressure = PressureDiagnostics::default();
         for (c, cell) in self.cells.iter().enumerate() {
             self.evaluations += 1;
             let loads = cell_loads(
@@ -627,6 +636,7 @@ impl<'a> WheelTrajectory<'a> {
                     positions: loads.warm.as_ref().map(|w| w.positions.clone()),
                 });
             }
+            self.last_pressure.add_scaled(&loads.pressure, cell.share);
             let loads = loads.wheels;
             match &mut total {
                 None => {
@@ -678,6 +688,7 @@ impl<'a> WheelTrajectory<'a> {
             self.use_geometry(&start);
         }
         let loads = self.loads_at(&start)?;
+        self.pressure_log.push(self.last_pressure);
         if loads.iter().all(|l| l.max_depth() <= 0.0) {
             // No wear anywhere: the state stays as it is for any distance.
             self.stationary = true;
@@ -903,6 +914,7 @@ impl<'a> WheelTrajectory<'a> {
             worst_residual: self.core.worst_residual(),
             converged: self.core.converged(),
             steps: self.stepping.counts,
+            seizure: SeizureWatch::of_steps(&self.pressure_log),
         }
     }
 
@@ -1106,6 +1118,9 @@ pub struct RailTrajectory<'a> {
     tally: CellTally,
     last_good: Vec<Option<CellLoads>>,
     converged_on: Vec<Option<ConvergedOn>>,
+    /// The diagnostics of the last `loads_at`, and of each step's start loads.
+    last_pressure: PressureDiagnostics,
+    pressure_log: Vec<PressureDiagnostics>,
     scratch: UpdateScratch,
     stepping: Stepping,
 }
@@ -1155,6 +1170,8 @@ impl<'a> RailTrajectory<'a> {
             tally: CellTally::default(),
             last_good: Vec::new(),
             converged_on: Vec::new(),
+            last_pressure: PressureDiagnostics::default(),
+            pressure_log: Vec::new(),
             scratch: UpdateScratch::default(),
             stepping: Stepping::default(),
         })
@@ -1174,6 +1191,7 @@ impl<'a> RailTrajectory<'a> {
         };
         let mut total: Option<[WearLoad; 2]> = None;
         let mut slot = 0;
+        self.last_pressure = PressureDiagnostics::default();
         for t in &mut self.traffic {
             let RailTraffic {
                 core,
@@ -1214,6 +1232,7 @@ impl<'a> RailTrajectory<'a> {
                     neighbour = Some(loads.clone());
                     // Seed 003: w = Σ_j w_j p_j over the wheel states, then over the traffic.
                     let k = share * state.share * *axle_share;
+                    self.last_pressure.add_scaled(&loads.pressure, k);
                     match &mut total {
                         None => {
                             let mut r = loads.rails;
@@ -1248,10 +1267,9 @@ impl<'a> RailTrajectory<'a> {
 
     fn advance(&mut self) -> Result<(), String> {
         let start = self.steps.last().expect("never empty").profiles.clone();
-        let Some(loads) = self
-            .loads_at(&start)?
-            .filter(|l| l.iter().any(|r| r.max_depth() > 0.0))
-        else {
+        let loads = self.loads_at(&start)?;
+        self.pressure_log.push(self.last_pressure);
+        let Some(loads) = loads.filter(|l| l.iter().any(|r| r.max_depth() > 0.0)) else {
             // No traffic or no wear: the rails stay as they are.
             self.stationary = true;
             return Ok(());
@@ -1382,6 +1400,7 @@ impl<'a> RailTrajectory<'a> {
                     a.merged(&t.core.converged())
                 }),
             steps: self.stepping.counts,
+            seizure: SeizureWatch::of_steps(&self.pressure_log),
         }
     }
 

@@ -438,6 +438,55 @@ fn cache_section(s: &mut String, f: &Forecast) {
         sci(c.worst_residual),
     );
     wear_steps_section(s, &c.wear_steps);
+    seizure_section(s, &c.seizure);
+}
+
+/// Issue 15: the seizure region's share and the high-pressure patches over the wear steps.
+fn seizure_section(s: &mut String, w: &crate::planner::record::SeizureWatch) {
+    let _ = writeln!(
+        s,
+        "## Seizure region and contact pressure
+"
+    );
+    let patches = format!(
+        "{} of the {} patches of the steps' loads had a peak Hertz pressure p0 above {} × \
+         the seizure pressure 0.8 H",
+        w.high_pressure_patches,
+        w.patches,
+        crate::simulate::HIGH_PRESSURE_FACTOR,
+    );
+    if w.local_steps == 0 {
+        let _ = writeln!(
+            s,
+            "The wear law is global (no seizure region). {patches} (H of the default Archard \
+             map, 2.8 GPa).\n"
+        );
+        return;
+    }
+    let _ = writeln!(
+        s,
+        "Over the {} wear steps under the Archard map, the largest share of a step's worn \
+         volume from the seizure region (p ≥ 0.8 H) was {} %; {patches}.",
+        w.local_steps,
+        num(100.0 * w.largest_share, 1),
+    );
+    if w.growing_trajectories > 0 {
+        let _ = writeln!(
+            s,
+            "**Flagged: in {} trajectories the seizure share grew in each of their last {} or \
+             more steps and doubled** — a sign of numerical feedback through the profile \
+             (narrow features, small patches, seizure wear); check the step and the smoothing.\n",
+            w.growing_trajectories,
+            crate::simulate::GROWING_EVALUATIONS,
+        );
+    } else {
+        let _ = writeln!(
+            s,
+            "No trajectory's seizure share grew step after step (the flag: {} rising steps \
+             that double it).\n",
+            crate::simulate::GROWING_EVALUATIONS,
+        );
+    }
 }
 
 /// Issue 15: what the wear steps of the reference trajectories did.

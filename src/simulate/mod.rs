@@ -24,6 +24,7 @@ pub use driver::{
     prepare, rail_wear_series, wear_fastsim_options, PreparedCase, SimulateError, SimulationResult,
 };
 pub use provider::{
-    DynamicsWearProvider, FrictionState, LocalPatchModel, PatchWear, PressureDiagnostics,
-    ProviderCall, HIGH_PRESSURE_FACTOR,
+    growing_seizure_run, seizure_pressure_of, DynamicsWearProvider, FrictionState, LocalPatchModel,
+    PatchPlace, PatchWear, PressureDiagnostics, ProviderCall, GROWING_EVALUATIONS,
+    HIGH_PRESSURE_FACTOR,
 };

@@ -87,9 +87,21 @@ impl PressureDiagnostics {
         }
     }
 
+    /// Adds `other`'s volumes × `k` and its patch counts (the planner's mix of load cells
+    /// and traffic: volumes weighted by their shares, patches counted).
+    pub fn add_scaled(&mut self, other: &PressureDiagnostics, k: f64) {
+        self.volume += k * other.volume;
+        self.seizure_volume += k * other.seizure_volume;
+        self.patches += other.patches;
+        self.high_pressure_patches += other.high_pressure_patches;
+        self.narrow_patches += other.narrow_patches;
+        self.tracked_volume += k * other.tracked_volume;
+        self.narrow_volume += k * other.narrow_volume;
+    }
+
     /// Adds one patch (its volumes just computed in `patch`) standing for `weight` m of the
     /// run, placed by `on`.
-    fn add_patch(&mut self, patch: &PatchWear, r: &ContactRecord, weight: f64, on: PatchPlace) {
+    pub fn add_patch(&mut self, patch: &PatchWear, r: &ContactRecord, weight: f64, on: PatchPlace) {
         let p0 = 1.5 * r.normal_force_n / (std::f64::consts::PI * r.a_m * r.b_m);
         self.patches += 1;
         if p0 > HIGH_PRESSURE_FACTOR * on.seizure_pressure {
@@ -110,13 +122,44 @@ impl PressureDiagnostics {
 
 /// What the diagnostics need of where a patch lies.
 #[derive(Debug, Clone, Copy)]
-struct PatchPlace {
+pub struct PatchPlace {
     /// The wear law's seizure pressure (Pa): the Archard law's, else the default Archard
-    /// map's 0.8 × 2.8 GPa.
-    seizure_pressure: f64,
-    /// On the tracked rail: its mean node spacing (m); `None` on the other rail.
-    tracked_node_spacing: Option<f64>,
+    /// map's 0.8 × 2.8 GPa ([`seizure_pressure_of`]).
+    pub seizure_pressure: f64,
+    /// On the tracked rail: its mean node spacing (m); `None` on the other rail (and in the
+    /// planner, which tracks no single rail).
+    pub tracked_node_spacing: Option<f64>,
 }
+
+/// The seizure pressure 0.8 H of `law` (Pa): the Archard map's own, else the default
+/// Archard map's (H = 2.8 GPa, seed 001 §4.5), the reference of the high-pressure count.
+pub fn seizure_pressure_of(law: &WearLaw) -> f64 {
+    match law {
+        WearLaw::Archard(p) => p.seizure_pressure(),
+        _ => crate::wear::law::ArchardParams::default().seizure_pressure(),
+    }
+}
+
+/// The length of the run of strict increases of the seizure share (per evaluation or wear
+/// step) that ends at the last one, if it is at least [`GROWING_EVALUATIONS`] long and the
+/// share at least doubled over it: the issue-15 flag of numerical feedback through the
+/// profile. NaN shares (no local wear) end a run.
+pub fn growing_seizure_run(shares: &[f64]) -> Option<usize> {
+    let mut run = 0;
+    for w in shares.windows(2).rev() {
+        if w[1] > w[0] {
+            run += 1;
+        } else {
+            break;
+        }
+    }
+    let first = shares.len().checked_sub(run + 1)?;
+    (run >= GROWING_EVALUATIONS && shares[shares.len() - 1] >= 2.0 * shares[first]).then_some(run)
+}
+
+/// Consecutive growing evaluations that raise the flag: three, so that one or two steps of a
+/// contact moving onto a new band do not.
+pub const GROWING_EVALUATIONS: usize = 3;
 
 /// Factor on the seizure pressure above which a patch counts as a high-pressure patch
 /// (issue 15: 1.5 × 0.8 H).
@@ -291,10 +334,7 @@ impl<'a> DynamicsWearProvider<'a> {
         // Mean node spacing of the tracked rail (m): a patch of lateral width 2b below two of
         // them is narrower than the profile resolves.
         let node_spacing = rail.total_length() / (rail.len().max(2) - 1) as f64;
-        let seizure_pressure = match &self.law {
-            WearLaw::Archard(p) => p.seizure_pressure(),
-            _ => crate::wear::law::ArchardParams::default().seizure_pressure(),
-        };
+        let seizure_pressure = seizure_pressure_of(&self.law);
         // The law on each rail, once for the whole history.
         let laws = self.lubrication.map(|l| self.law.on_rail(l));
         let mut last_sample = f64::NAN;
@@ -375,5 +415,27 @@ impl WearLoadProvider for DynamicsWearProvider<'_> {
             bar.tick();
         }
         Ok(loads)
+    }
+}
+
+#[cfg(test)]
+mod growth_tests {
+    use super::growing_seizure_run;
+
+    /// The flag: three or more strict increases ending at the last evaluation, over which the
+    /// share at least doubled (recounted by hand for each case).
+    #[test]
+    fn a_share_growing_step_after_step_is_flagged() {
+        assert_eq!(growing_seizure_run(&[0.1, 0.2, 0.3, 0.5]), Some(3));
+        assert_eq!(growing_seizure_run(&[0.4, 0.1, 0.2, 0.3, 0.5]), Some(3));
+        // Two increases only.
+        assert_eq!(growing_seizure_run(&[0.1, 0.2, 0.15, 0.2, 0.4]), None);
+        // Growing but not doubled (0.10 → 0.13).
+        assert_eq!(growing_seizure_run(&[0.1, 0.11, 0.12, 0.13]), None);
+        // Falling at the end.
+        assert_eq!(growing_seizure_run(&[0.1, 0.2, 0.3, 0.5, 0.4]), None);
+        assert_eq!(growing_seizure_run(&[]), None);
+        // No local wear (NaN) is no growth.
+        assert_eq!(growing_seizure_run(&[f64::NAN; 5]), None);
     }
 }
