@@ -17,7 +17,11 @@
 //! other. Settling the failed cell instead (it converges there) leaves 3.9 %: the settled
 //! equilibrium is another branch than the one the converging warm start follows. The bound
 //! asserted here is 5 %, a guard against a return of the old asymmetry (30 %); the issue's
-//! 1 % is not met.
+//! 1 % is not met. Session 12's profile continuation (a failed solve follows its last
+//! equilibrium through intermediate profiles) converts the mirrored ring's failure, not the
+//! all-left ring's two, and leaves 4.5 % (71.6 µm of 1.58 mm): the two runs' steps part at
+//! step 30 without any failure, where the worn flange's deepest wear moves by 0.6 mm in one
+//! run and 2.3 mm in the other.
 
 mod common;
 
