@@ -34,7 +34,7 @@
 //! in their own frames (y to the field side), left/right as mirror images. See [`geometry`].
 //!
 //! **Hot paths** (FASTSIM, FaStrip with a reused [`LocalSolution`], Polach, SHE, linear theory,
-//! Hertz, Hertz load sharing, table lookups) do not allocate — `tests/contact_no_alloc.rs`.
+//! Hertz, Hertz load sharing, table lookups) do not allocate — `tests/suite/contact_no_alloc.rs`.
 //! Building geometry and tables, and Kik–Piotrowski, allocate.
 //!
 //! **Contact frame** (every patch model): x along the track in the running direction, n the

@@ -33,7 +33,7 @@ use crate::wear::{EvolutionError, LoadBasis, Lubrication, WearGrid, WearLaw, Wea
 /// range (issue 3), instead of the dynamics' ±20 mm. A steady state keeps each wheelset
 /// within its flange contact (≈ 6–7 mm for S1002 on 1435 mm gauge, see `railwear curving`);
 /// the rows inside the range are those of the wider table, so the loads agree within the
-/// equilibrium's tolerance (`tests/planner_tables.rs`), and
+/// equilibrium's tolerance (`tests/suite/planner_tables.rs`), and
 /// building 241 instead of 401 nodes cuts the table time of every wear step by 40 %. A
 /// wheelset pushed beyond it has climbed its flange and is an error.
 pub const PLANNER_TABLE_HALF_RANGE_M: f64 = 0.012;

@@ -8,7 +8,7 @@
 //!   order in the step size, e(h) ≈ C h^p with p ≥ 1, and the coarse run's error — the
 //!   forecast reported — is e(h) = |coarse − fine|·2^p/(2^p − 1) ≤ 2 |coarse − fine|: the
 //!   estimate reported is 2 |coarse − fine|, Richardson's with p = 1, exact at first order and
-//!   conservative above it. Measured on the reproduction ring (`tests/planner_step_check.rs`)
+//!   conservative above it. Measured on the reproduction ring (`tests/suite/planner_step_check.rs`)
 //!   the observed order is ≈ 6 between 0.1, 0.05 and 0.025 mm steps (the coarse step's
 //!   error vanishes below a threshold rather than in proportion), so there the estimate is
 //!   twice the actual error. A measured figure, not a bound: where p < 1 (not the Euler

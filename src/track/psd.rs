@@ -6,7 +6,7 @@
 //! [`ChannelPsd::density`] returns the **one-sided** PSD G(Ω) in **m²/(rad/m)** of a channel
 //! in **m**, at the spatial angular frequency **Ω in rad/m** (Ω = 2π/λ), so that the variance
 //! is σ² = ∫₀^∞ G(Ω) dΩ — over a band, σ² = ∫_{Ω_l}^{Ω_u} G dΩ. This is checked by the variance
-//! of realisations in `tests/track_irregularity.rs`.
+//! of realisations in `tests/suite/track_irregularity.rs`.
 //!
 //! The literature does not say whether its FRA and German formulas are one- or two-sided
 //! (REFERENCE.md §7.5). By default we read the published formula P(Ω) as one-sided, G = P, as

@@ -40,7 +40,7 @@
 //! curvature stays finite: the largest is the tip's, 1/12.76 mm⁻¹.
 //!
 //! The new wheel measures Sh 28.000, Sd 30.000, qR 10.38 mm (checked in
-//! `tests/standard_profiles_seed.rs`).
+//! `tests/suite/standard_profiles_seed.rs`).
 //!
 //! Units: mm in this module's constants and sections (the internal frame's axes: y to the
 //! field side, z up, material above), m in the returned [`Profile`].

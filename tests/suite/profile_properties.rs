@@ -1,7 +1,7 @@
 //! Property tests of removal + smoothing + re-parameterisation on the S1002 wheel and the
 //! 60E1 rail, with random smooth wear distributions (sums of Gaussian bumps).
 
-mod common;
+use crate::common;
 
 use proptest::prelude::*;
 use railwear::profile::standard::{s1002, uic60, RailInclination, DEFAULT_SPACING_M};

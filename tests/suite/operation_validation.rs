@@ -3,7 +3,7 @@
 //! (`operation sample`, `virtual-track`) exits with 1 and writes nothing on bad input, and
 //! writes the same bytes for the same seed.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 
@@ -339,7 +339,7 @@ fn cli_virtual_track_writes_the_table_and_markdown() {
     let dir = common::temp_dir("vt-cli");
     let out = dir.join("vt");
     let scenario = common::networks_dir().join("default_scenario.toml");
-    // The planner's wear check (tests/virtual_track_wear.rs) would add ≈ 1 min here.
+    // The planner's wear check (tests/suite/virtual_track_wear.rs) would add ≈ 1 min here.
     run_args(&[
         "virtual-track",
         scenario.to_str().unwrap(),

@@ -14,7 +14,7 @@
 //! new spline between them deviates from an exact offset by the spline's interpolation
 //! error (O(h⁴) in the node spacing, ≈ 10⁻⁸ m for 250 nodes on a rail head).
 
-mod common;
+use crate::common;
 
 use nalgebra::Vector2;
 use proptest::prelude::*;

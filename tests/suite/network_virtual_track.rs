@@ -3,7 +3,7 @@
 //! straight section of 52.3 % — must give back the table's classes and weights. Also the
 //! equal-width binning on a small network, the error statistics and the bundled scenarios.
 
-mod common;
+use crate::common;
 
 use railwear::network::{virtual_track, VirtualTrackOptions};
 

@@ -6,7 +6,7 @@
 // Matrix entries P[i][j] and counts[i][j] read as in the formulas.
 #![allow(clippy::needless_range_loop)]
 
-mod common;
+use crate::common;
 
 use std::collections::HashMap;
 
@@ -180,7 +180,7 @@ fn transitions_of_full_histories_converge_to_p() {
                 assert_eq!(f, p, "{i}->{j}");
                 continue;
             }
-            // Binomial z-score; 4.5 as in tests/operation_kernel.rs.
+            // Binomial z-score; 4.5 as in tests/suite/operation_kernel.rs.
             let z = (f - p) / (p * (1.0 - p) / n_i).sqrt();
             eprintln!(
                 "{} -> {}: p = {p}, observed {f:.4} (z = {z:.2})",

@@ -9,7 +9,7 @@
 //! step is far outside the asymptotic range and 0.05 mm is nearly converged, so the
 //! estimate (0.118 mm) is twice the coarse run's actual error (0.060 mm).
 
-mod common;
+use crate::common;
 
 use railwear::planner::engine::plan;
 use railwear::planner::step_check::{halved, scaled, StepCheck};
@@ -78,7 +78,7 @@ fn controlled_steps_converge_at_first_order_in_the_tolerance_on_the_ring() {
     // Independent of the code's own estimate: the midpoint step's global error is second
     // order in the step, and the step grows as the square root of the tolerance, so the
     // error is of first order in the tolerance (the closed-form check is in
-    // tests/wear_drivers.rs). Three runs at τ, τ/2, τ/4 measure the order of the worst
+    // tests/suite/wear_drivers.rs). Three runs at τ, τ/2, τ/4 measure the order of the worst
     // wheel's Sd; p ≥ 0.9 is asserted, the same bar as the Euler check above.
     let runs = [0.004, 0.002, 0.001].map(|t| forecast(&controlled_ring(t)));
     let first = StepCheck::compare(&runs[0], &runs[1]);

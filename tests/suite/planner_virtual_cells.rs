@@ -14,7 +14,7 @@
 //!   rounding-level changes of its inputs (3.5 % seen here; README "Planner cost", solver
 //!   sensitivity).
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 

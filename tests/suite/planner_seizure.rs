@@ -13,7 +13,7 @@
 //! region); the Sirio's own S1002 after 80 000 km on R 150 m has 42 patches, p0 up to
 //! 7.0 GPa, 14 above 1.5 × 0.8 H and 95 % of the volume from the seizure region.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 

@@ -13,7 +13,7 @@
 //! the spline through them differs from the old one by its interpolation error (measured:
 //! up to 1.4·10⁻⁸ m on S1002 with 250 nodes); 5·10⁻⁸ m is 1/2000 of the smallest step.
 
-mod common;
+use crate::common;
 
 use railwear::planner::engine::{plan, PlanOptions};
 use railwear::planner::record::SampleOutcome;

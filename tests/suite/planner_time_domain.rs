@@ -13,7 +13,7 @@
 //!   curve;
 //! * a bad `loads` table is rejected by name.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 

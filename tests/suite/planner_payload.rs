@@ -14,7 +14,7 @@
 
 use std::path::{Path, PathBuf};
 
-mod common;
+use crate::common;
 
 use railwear::planner::quasi_static::payload_states;
 use railwear::scenario::Scenario;

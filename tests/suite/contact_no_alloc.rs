@@ -1,20 +1,26 @@
 //! The per-step hot paths do not allocate once their buffers exist: FASTSIM and FaStrip with a
 //! reused `LocalSolution`, Polach, SHE, Hertz, Hertz load sharing and table lookups. Checked
-//! with a counting global allocator (this test binary only).
+//! with a counting global allocator (the test suite's; it counts per thread).
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 use railwear::contact::*;
 use railwear::profile::standard::{s1002, uic60, RailInclination, DEFAULT_SPACING_M};
 
 struct Counting;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    // Per thread: the suite runs its tests in parallel threads of one binary, and only the
+    // allocations of the thread under test count. A const-initialised `Cell` needs no
+    // allocation of its own.
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        // `try_with`: during a thread's teardown the counter may be gone; nothing to count.
+        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -26,9 +32,9 @@ unsafe impl GlobalAlloc for Counting {
 static GLOBAL: Counting = Counting;
 
 fn allocations_during(f: impl FnOnce()) -> usize {
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = ALLOCATIONS.with(Cell::get);
     f();
-    ALLOCATIONS.load(Ordering::SeqCst) - before
+    ALLOCATIONS.with(Cell::get) - before
 }
 
 #[test]

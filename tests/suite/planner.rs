@@ -2,7 +2,7 @@
 //! R 400 m curve, 6 days, 3 samples): identical bytes for any thread count and for merged
 //! shards, reprofiling bookkeeping, variance against input spread, bad input.
 
-mod common;
+use crate::common;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};

@@ -23,7 +23,7 @@
 //! step 30 without any failure, where the worn flange's deepest wear moves by 0.6 mm in one
 //! run and 2.3 mm in the other.
 
-mod common;
+use crate::common;
 
 use std::collections::BTreeMap;
 

@@ -22,7 +22,7 @@
 //!
 //! The forecast's horizon is cut to one day (1 sample): ≈ 20 s of computing in release mode.
 
-mod common;
+use crate::common;
 
 use std::collections::{BTreeMap, BTreeSet};
 

@@ -10,7 +10,7 @@
 //! * Settings: three states without `lubricated_values` take seed 001's lubricated
 //!   collective; a list of the wrong length is rejected by name.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 

@@ -2,7 +2,7 @@
 //! and the key path; `railwear network check` / `plot` exit with 1 and write nothing on bad
 //! input, and plot a good network as SVG and PNG.
 
-mod common;
+use crate::common;
 
 use clap::Parser;
 use railwear::cli::{run, Cli, CliError};
