@@ -218,6 +218,17 @@ pub struct CurveCase {
     pub payload_state: usize,
 }
 
+impl CurveCase {
+    /// The circular curve of the steady-curving solve.
+    pub fn curving(&self) -> CurvingCase {
+        CurvingCase {
+            radius_m: self.radius_m,
+            cant_m: self.cant_m,
+            speed_mps: self.speed_mps,
+        }
+    }
+}
+
 /// The steady-curving wear evaluator of one vehicle type (tables cached across calls).
 #[derive(Debug)]
 pub struct QuasiStaticCore<'a> {
@@ -298,11 +309,7 @@ impl<'a> QuasiStaticCore<'a> {
             case,
             &mut self.cache,
         )?;
-        let curve = CurvingCase {
-            radius_m: case.radius_m,
-            cant_m: case.cant_m,
-            speed_mps: case.speed_mps,
-        };
+        let curve = case.curving();
         follow_equilibrium(&model, &contacts, &curve, &settings, start)
             .map(|s| s.warm_start())
             .map_err(|e| EvolutionError::Provider(e.to_string()))
@@ -329,11 +336,7 @@ impl<'a> QuasiStaticCore<'a> {
         } = cell_vehicle(self.models, wheels, geometry, rails, case, &mut self.cache)?;
         let axles = model.wheelsets.len();
         let provider_err = |e: &dyn std::fmt::Display| EvolutionError::Provider(e.to_string());
-        let curve = CurvingCase {
-            radius_m: case.radius_m,
-            cant_m: case.cant_m,
-            speed_mps: case.speed_mps,
-        };
+        let curve = case.curving();
         let solution =
             steady_curving_from(&model, &contacts, &curve, &settings, allow_settling, start)
                 .map_err(|e| provider_err(&e))?;

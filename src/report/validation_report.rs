@@ -71,11 +71,7 @@ pub fn validation_markdown(all: &ValidationResults, scale: f64, seconds: f64) ->
             r.steps,
             r.seconds,
             r.site.source,
-            r.site
-                .note
-                .as_ref()
-                .map(|n| format!(" {n}"))
-                .unwrap_or_default()
+            note_suffix(&r.site.note)
         );
     }
     for r in &all.wheel_sites {
@@ -89,14 +85,15 @@ pub fn validation_markdown(all: &ValidationResults, scale: f64, seconds: f64) ->
             r.curve.len().saturating_sub(1),
             r.seconds,
             r.site.source,
-            r.site
-                .note
-                .as_ref()
-                .map(|n| format!(" {n}"))
-                .unwrap_or_default()
+            note_suffix(&r.site.note)
         );
     }
     md
+}
+
+/// A site's note after its source (with a leading space), or nothing.
+fn note_suffix(note: &Option<String>) -> String {
+    note.as_ref().map(|n| format!(" {n}")).unwrap_or_default()
 }
 
 /// The wheel sites' table: the distance to the limit, predicted against measured.
