@@ -1,4 +1,4 @@
-//! `railwear validate [FILE] [--out DIR] [--scale F]`: the field validation of
+//! `railwear validate [FILE] [--out DIR] [--scale F] [--site TEXT]`: the field validation of
 //! [`crate::validate`] — every site of the validation file run to the seed's horizon,
 //! written as `validation.md`, `validation.parquet`/`.csv` and `validation.svg`.
 
@@ -33,6 +33,10 @@ pub struct ValidateArgs {
     /// that it is no validation.
     #[arg(long, default_value_t = 1.0)]
     pub scale: f64,
+    /// Run only the sites whose name contains TEXT (repeat for several; case-sensitive):
+    /// e.g. `--site Florence` or `--site "2+970"`. The report then covers those sites.
+    #[arg(long = "site", value_name = "TEXT")]
+    pub sites: Vec<String>,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -45,7 +49,23 @@ pub fn run(a: &ValidateArgs) -> Result<(), CliError> {
             a.scale
         )));
     }
-    let spec = ValidationSpec::load(&a.file)?;
+    let mut spec = ValidationSpec::load(&a.file)?;
+    if !a.sites.is_empty() {
+        let wanted = |name: &str| a.sites.iter().any(|t| name.contains(t.as_str()));
+        spec.sites.retain(|s| wanted(&s.name));
+        spec.wheel_sites.retain(|s| wanted(&s.name));
+        if spec.sites.is_empty() && spec.wheel_sites.is_empty() {
+            return Err(CliError::User(anyhow::anyhow!(
+                "{}: no site's name contains {}",
+                a.file.display(),
+                a.sites
+                    .iter()
+                    .map(|t| format!("{t:?}"))
+                    .collect::<Vec<_>>()
+                    .join(" or ")
+            )));
+        }
+    }
     let out = OutputDir::create(&a.out, a.overwrite)?;
     let bar = if a.quiet {
         indicatif::ProgressBar::hidden()

@@ -112,6 +112,21 @@ fn the_command_writes_the_report_and_says_a_shortened_run_is_no_validation() {
     let csv = std::fs::read_to_string(dir.join("out/validation.csv")).unwrap();
     assert!(csv.starts_with("site,quantity,mgt,vehicles,predicted,measured,ratio,in_band"));
     assert!(dir.join("out/validation.svg").exists() && dir.join("out/validation.parquet").exists());
+    // A site filter that matches nothing is an error naming the file and the text.
+    let out = Command::new(env!("CARGO_BIN_EXE_railwear"))
+        .arg("validate")
+        .arg(&file)
+        .args(["--site", "Nowhere", "--quiet", "--out"])
+        .arg(dir.join("out2"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("validation.toml") && err.contains("no site's name contains \"Nowhere\""),
+        "{err}"
+    );
+    assert!(!dir.join("out2").exists());
     std::fs::remove_dir_all(&dir).ok();
 }
 
