@@ -198,6 +198,12 @@ impl CellLoads {
     }
 }
 
+/// Mean node spacing of a profile (m): a patch whose width 2b is below two of them is
+/// narrower than the profile's nodes resolve (issue 15's narrow-patch count).
+pub fn mean_node_spacing(profile: &Profile) -> f64 {
+    profile.total_length() / (profile.len().max(2) - 1) as f64
+}
+
 /// One steady-curving situation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CurveCase {
@@ -363,7 +369,7 @@ impl<'a> QuasiStaticCore<'a> {
                 let law = self.law.on_rail(case.lubrication[side.index()]);
                 let place = PatchPlace {
                     seizure_pressure: seizure_pressure_of(&law),
-                    tracked_node_spacing: None,
+                    tracked_node_spacing: Some(mean_node_spacing(&rails.profiles[side.index()])),
                 };
                 for r in patches {
                     self.patch.compute(&law, &local, settings.material, r)?;

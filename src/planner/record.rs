@@ -356,6 +356,9 @@ pub struct SeizureWatch {
     /// Patches in all steps' loads, and those above 1.5 × 0.8 H.
     pub patches: u64,
     pub high_pressure_patches: u64,
+    /// Patches narrower (2b) than two node spacings of their rail's profile.
+    #[serde(default)]
+    pub narrow_patches: u64,
     /// Trajectories whose seizure share grew in each of their last steps and doubled.
     pub growing_trajectories: u64,
 }
@@ -372,6 +375,7 @@ impl SeizureWatch {
                 .fold(0.0, |a, &b| a.max(b)),
             patches: steps.iter().map(|p| p.patches as u64).sum(),
             high_pressure_patches: steps.iter().map(|p| p.high_pressure_patches as u64).sum(),
+            narrow_patches: steps.iter().map(|p| p.narrow_patches as u64).sum(),
             growing_trajectories: u64::from(
                 crate::simulate::growing_seizure_run(&shares).is_some(),
             ),
@@ -387,6 +391,7 @@ impl SeizureWatch {
             high_pressure_patches: self
                 .high_pressure_patches
                 .saturating_add(other.high_pressure_patches),
+            narrow_patches: self.narrow_patches.saturating_add(other.narrow_patches),
             growing_trajectories: self
                 .growing_trajectories
                 .saturating_add(other.growing_trajectories),

@@ -30,7 +30,9 @@ use std::collections::HashMap;
 
 use crate::contact::Side;
 use crate::network::{IrregularitySource, Network};
-use crate::planner::quasi_static::{cell_vehicle, fleet_wheel, CellLoads, CellVehicle, CurveCase};
+use crate::planner::quasi_static::{
+    cell_vehicle, fleet_wheel, mean_node_spacing, CellLoads, CellVehicle, CurveCase,
+};
 use crate::planner::settings::TimeDomainSettings;
 use crate::profile::Profile;
 use crate::simulate::{
@@ -226,6 +228,7 @@ impl<'a> TimeDomainCore<'a> {
         let step = self.settings.sample_step_m;
         let mut last_sample = f64::NAN;
         let (mut pressure, mut run_m) = (PressureDiagnostics::default(), 0.0);
+        let spacing = rails.profiles.each_ref().map(mean_node_spacing);
         for r in records {
             if r.distance_m != last_sample {
                 acc.iter_mut().for_each(|a| a.add_distance(step));
@@ -237,7 +240,7 @@ impl<'a> TimeDomainCore<'a> {
                 .compute(&laws[side.index()], &local, material, r)?;
             let place = PatchPlace {
                 seizure_pressure: seizure_pressure_of(&laws[side.index()]),
-                tracked_node_spacing: None,
+                tracked_node_spacing: Some(spacing[side.index()]),
             };
             pressure.add_patch(&self.patch, r, r.share * step, place);
             let w = fleet_wheel(axles, r.wheelset, side, case.leading);

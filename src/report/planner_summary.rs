@@ -450,10 +450,12 @@ fn seizure_section(s: &mut String, w: &crate::planner::record::SeizureWatch) {
     );
     let patches = format!(
         "{} of the {} patches of the steps' loads had a peak Hertz pressure p0 above {} × \
-         the seizure pressure 0.8 H",
+         the seizure pressure 0.8 H, and {} were narrower (2b) than two node spacings of \
+         their rail's profile",
         w.high_pressure_patches,
         w.patches,
         crate::simulate::HIGH_PRESSURE_FACTOR,
+        w.narrow_patches,
     );
     if w.local_steps == 0 {
         let _ = writeln!(

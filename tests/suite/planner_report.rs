@@ -847,6 +847,7 @@ fn the_summary_counts_the_solves_by_outcome() {
             largest_share: 0.873,
             patches: 900,
             high_pressure_patches: 12,
+            narrow_patches: 5,
             growing_trajectories: 2,
         },
     };
@@ -891,6 +892,10 @@ fn the_summary_counts_the_solves_by_outcome() {
         "{summary}"
     );
     assert!(summary.contains("12 of the 900 patches"), "{summary}");
+    assert!(
+        summary.contains("and 5 were narrower (2b) than two node spacings"),
+        "{summary}"
+    );
     assert!(
         summary.contains("**Flagged: in 2 trajectories"),
         "{summary}"

@@ -1,6 +1,7 @@
 //! The planner's seizure watch (issue 15 item 3): each steady-curving cell's loads carry the
 //! share of the worn volume from the Archard map's seizure region (p ≥ 0.8 H) and the
-//! count of patches whose peak Hertz pressure p0 = 1.5 N/(π a b) exceeds 1.5 × 0.8 H.
+//! count of patches whose peak Hertz pressure p0 = 1.5 N/(π a b) exceeds 1.5 × 0.8 H, and of
+//! patches narrower (2b) than two node spacings of their rail.
 //!
 //! Checked against the steady-curving solution itself, solved here separately
 //! (`vehicle::curving::steady_curving`): the patch count and the high-pressure count are
@@ -11,7 +12,8 @@
 //! Measured (Manchester coach, UIC60 1:40, μ 0.35): new S1002 peaks at p0 1.90 GPa on
 //! R 300 m (no seizure) and 2.46 GPa on R 150 m (33 % of the volume from the seizure
 //! region); the Sirio's own S1002 after 80 000 km on R 150 m has 42 patches, p0 up to
-//! 7.0 GPa, 14 above 1.5 × 0.8 H and 95 % of the volume from the seizure region.
+//! 7.0 GPa, 14 above 1.5 × 0.8 H, 2 narrower than two rail node spacings and 95 % of the
+//! volume from the seizure region.
 
 use crate::common;
 
@@ -81,6 +83,15 @@ fn the_seizure_share_and_high_pressure_count_follow_the_patches_hertz_pressures(
             speed_mps: case.speed_mps,
         };
         let solution = steady_curving(&vehicle, &contacts, &curve, &settings).unwrap();
+        // Patches narrower (2b) than two node spacings of the rail (both rails alike here).
+        let spacing = rails.profiles[0].total_length() / (rails.profiles[0].len() - 1) as f64;
+        let narrow = solution
+            .wheelsets
+            .iter()
+            .flat_map(|w| &w.wheels)
+            .flat_map(|w| &w.patches)
+            .filter(|p| p.b_mm * 1e-3 < spacing)
+            .count();
         let p0: Vec<f64> = solution
             .wheelsets
             .iter()
@@ -95,15 +106,17 @@ fn the_seizure_share_and_high_pressure_count_follow_the_patches_hertz_pressures(
         let peak = p0.iter().cloned().fold(0.0, f64::max);
         let d = loads.pressure;
         eprintln!(
-            "{file} R {radius_m} m: {} patches, peak p0 {:.2} GPa (0.8 H = {:.2} GPa), seizure share {:.3}, {} high",
+            "{file} R {radius_m} m: {} patches, peak p0 {:.2} GPa (0.8 H = {:.2} GPa), seizure share {:.3}, {} high, {} narrow",
             d.patches,
             peak / 1e9,
             seizure_pa / 1e9,
             d.seizure_share(),
-            d.high_pressure_patches
+            d.high_pressure_patches,
+            d.narrow_patches
         );
         assert_eq!(d.patches, p0.len(), "R {radius_m} m");
         assert_eq!(d.high_pressure_patches, high, "R {radius_m} m");
+        assert_eq!(d.narrow_patches, narrow, "R {radius_m} m");
         seen_high |= high > 0;
         assert!(d.volume > 0.0);
         if peak < seizure_pa {
