@@ -22,36 +22,7 @@ pub fn validation_markdown(all: &ValidationResults, scale: f64, seconds: f64) ->
              the full horizon, so the ratios below are no validation.**\n"
         );
     }
-    md.push_str(
-        "Each site is a bundled `railwear simulate` case run in rail mode to the seed's own \
-         horizon, with the case files' coefficients (one parameter set, the seeds'; nothing \
-         fitted). Predicted values at the measured tonnage by linear interpolation between \
-         the wear steps. Tonnage in mega gross tonnes (tare + payload).\n\n",
-    );
-    md.push_str(
-        "| site | quantity | at | predicted | measured | predicted/measured | band | in band |\n\
-         |---|---|---|---|---|---|---|---|\n",
-    );
-    for r in results {
-        let [lo, hi] = r.site.ratio_band;
-        for p in &r.points {
-            let at = match p.vehicles {
-                Some(v) => format!("{v:.0} vehicles ({:.3} MGT)", p.mgt),
-                None => format!("{:.3} MGT", p.mgt),
-            };
-            let inside = (lo..=hi).contains(&p.ratio());
-            let _ = writeln!(
-                md,
-                "| {} | {} | {at} | {:.4} | {:.4} | {:.3} | {lo:.3}–{hi:.3} | {} |",
-                r.site.name,
-                r.site.quantity.label(),
-                p.predicted,
-                p.measured,
-                p.ratio(),
-                if inside { "yes" } else { "**no**" }
-            );
-        }
-    }
+    rail_sites_markdown(&mut md, results);
     wheel_sites_markdown(&mut md, &all.wheel_sites);
     let inside = results.iter().filter(|r| r.within_band()).count()
         + all.wheel_sites.iter().filter(|r| r.within_band()).count();
@@ -89,6 +60,43 @@ pub fn validation_markdown(all: &ValidationResults, scale: f64, seconds: f64) ->
         );
     }
     md
+}
+
+/// The rail sites' table: predicted against measured wear at each point.
+fn rail_sites_markdown(md: &mut String, results: &[SiteResult]) {
+    if results.is_empty() {
+        return;
+    }
+    md.push_str(
+        "Each site is a bundled `railwear simulate` case run in rail mode to the seed's own \
+         horizon, with the case files' coefficients (one parameter set, the seeds'; nothing \
+         fitted). Predicted values at the measured tonnage by linear interpolation between \
+         the wear steps. Tonnage in mega gross tonnes (tare + payload).\n\n",
+    );
+    md.push_str(
+        "| site | quantity | at | predicted | measured | predicted/measured | band | in band |\n\
+         |---|---|---|---|---|---|---|---|\n",
+    );
+    for r in results {
+        let [lo, hi] = r.site.ratio_band;
+        for p in &r.points {
+            let at = match p.vehicles {
+                Some(v) => format!("{v:.0} vehicles ({:.3} MGT)", p.mgt),
+                None => format!("{:.3} MGT", p.mgt),
+            };
+            let inside = (lo..=hi).contains(&p.ratio());
+            let _ = writeln!(
+                md,
+                "| {} | {} | {at} | {:.4} | {:.4} | {:.3} | {lo:.3}–{hi:.3} | {} |",
+                r.site.name,
+                r.site.quantity.label(),
+                p.predicted,
+                p.measured,
+                p.ratio(),
+                if inside { "yes" } else { "**no**" }
+            );
+        }
+    }
 }
 
 /// A site's note after its source (with a leading space), or nothing.
