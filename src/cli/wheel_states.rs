@@ -1,5 +1,5 @@
 //! `railwear wheel-states SCENARIO --km K …`: the planner's reference wheel profile of each
-//! vehicle start set after K km ([`crate::planner::engine::reference_wheel_states`]),
+//! vehicle start set after K km ([`crate::planner::reference::reference_wheel_states`]),
 //! written as profile CSVs (`<vehicle type>_set<N>_<K>km.csv`) that case files can name as
 //! wheel classes.
 
@@ -8,7 +8,7 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::CliError;
-use crate::planner::engine::reference_wheel_states;
+use crate::planner::reference::reference_wheel_states;
 use crate::profile::io::to_csv_string;
 use crate::report::output::OutputDir;
 use crate::scenario::Scenario;

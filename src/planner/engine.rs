@@ -29,9 +29,7 @@ use crate::planner::cells::{
 use crate::planner::load_core::LoadCore;
 use crate::planner::prewarm::prewarm;
 use crate::planner::quasi_static::{models_at_payload_states, CurveCase, QuasiStaticCore};
-use crate::planner::rail_wheels::{
-    nearest_step, states_of_all, RailWheelState, WheelLife, WheelStates,
-};
+use crate::planner::rail_wheels::{states_of_all, RailWheelState, WheelLife, WheelStates};
 use crate::planner::record::{
     CacheStats, ConvergedByStage, PlanLayout, PlanResult, ProfileGrid, RailInfo, SampleRecord,
     SeizureWatch, StepCounts, VehicleInfo, WheelClassInfo,
@@ -43,7 +41,7 @@ use crate::planner::settings::{CellSource, LoadModel, LoadState, StepDepth, Whee
 use crate::planner::shard::Shard;
 use crate::planner::time_domain::TimeDomainCore;
 use crate::planner::trajectory::{
-    RailTraffic, RailTrajectory, StepSettings, WeightedCell, WheelState, WheelTrajectory,
+    RailTraffic, RailTrajectory, StepSettings, WeightedCell, WheelTrajectory,
 };
 use crate::profile::io::{read_profile, ReadOptions};
 use crate::profile::{Profile, ProfileKind};
@@ -125,14 +123,14 @@ impl ProfileFiles {
 }
 
 /// Everything built before the samples run.
-struct Prepared {
+pub(super) struct Prepared {
     layout: PlanLayout,
     /// Per vehicle type: the model at each payload state.
     models: Vec<Vec<VehicleModel>>,
     /// Per vehicle type: the payload states' probabilities.
     payload_weights: Vec<Vec<f64>>,
     /// Distinct initial wheel sets: (vehicle type, profiles in fleet order).
-    start_sets: Vec<(usize, Vec<Profile>)>,
+    pub(super) start_sets: Vec<(usize, Vec<Profile>)>,
     /// Wheel sets the rails see: the start sets (same indices), then other traffic's wheel
     /// classes, each class profile on every wheel of its vehicle type.
     rail_wheel_sets: Vec<(usize, Vec<Profile>)>,
@@ -201,7 +199,10 @@ fn width_m(p: &Profile) -> f64 {
     hi - lo
 }
 
-fn prepare(scenario: &Scenario, options: &PlanOptions) -> Result<Prepared, PlannerError> {
+pub(super) fn prepare(
+    scenario: &Scenario,
+    options: &PlanOptions,
+) -> Result<Prepared, PlannerError> {
     let fleet = &scenario.fleet;
     if fleet.vehicles.is_empty() {
         return Err(PlannerError::NoVehicles);
@@ -702,7 +703,7 @@ fn load_core<'a>(
     }
 }
 
-fn build_trajectories<'a>(
+pub(super) fn build_trajectories<'a>(
     scenario: &'a Scenario,
     p: &'a Prepared,
 ) -> Result<Trajectories<'a>, PlannerError> {
@@ -997,135 +998,6 @@ pub fn plan(scenario: &Scenario, options: &PlanOptions) -> Result<PlanResult, Pl
     let policy = scenario.fleet.reprofiling.clone();
     let mut results = plan_policies(scenario, options, std::slice::from_ref(&policy))?;
     Ok(results.remove(0))
-}
-
-/// A wheel state of a reference trajectory, as `railwear wheel-states` writes it.
-#[derive(Debug, Clone)]
-pub struct ReferenceWheelState {
-    pub vehicle_type: String,
-    /// Index of the vehicle type's start set (distinct initial wheels) in fleet order.
-    pub start_set: usize,
-    /// The distance asked for and the trajectory step's own distance (nearest step), m.
-    pub asked_m: f64,
-    pub distance_m: f64,
-    /// The vehicle's mean wheel (`wheel_positions = "vehicle_mean"`: every position alike).
-    pub profile: Profile,
-}
-
-/// The reference wheel profile of every start set of `scenario` after each distance of
-/// `distances_m`, on the planner's own wheel trajectory: the vehicle-mean wheel (one
-/// profile per vehicle under the mean load of its wheels, as seeds 000 and 002 average
-/// their wear), in the friction collective's most probable state, at the median wear
-/// factor, without turning. For cases that need a fleet's worn wheels (e.g. seed 001's
-/// wheel classes at ≈ 28 000 and ≈ 51 000 km) from railwear's own wheel evolution.
-pub fn reference_wheel_states(
-    scenario: &Scenario,
-    distances_m: &[f64],
-) -> Result<Vec<ReferenceWheelState>, PlannerError> {
-    with_reference_trajectories(scenario, |start_sets, trajectories| {
-        let mut out = Vec::new();
-        for (set, (vehicle_type, traj)) in start_sets.iter().zip(trajectories).enumerate() {
-            let mut traj = lock(traj)?;
-            for &asked_m in distances_m {
-                traj.extend_to(asked_m);
-                if let Some(failure) = &traj.failure {
-                    return Err(PlannerError::Setup(format!("wheel trajectory: {failure}")));
-                }
-                let step = &traj.steps[nearest_step(&traj, asked_m)];
-                out.push(ReferenceWheelState {
-                    vehicle_type: vehicle_type.clone(),
-                    start_set: set,
-                    asked_m,
-                    distance_m: step.distance_m,
-                    profile: step.profiles[0].clone(),
-                });
-            }
-        }
-        Ok(out)
-    })
-}
-
-/// The measures of the first start set's reference wheel (as [`reference_wheel_states`]:
-/// vehicle mean, most probable friction state, median wear factor, no turning) at every wear
-/// step, (distance m, state), from new until the first step at which `reached` holds, or
-/// until `max_m`: the distance a fleet's wheels take to reach a limit (seed 002: Sd 22 mm
-/// after ≈ 80 000 km on the Minuetto's mean line).
-pub fn reference_wheel_path(
-    scenario: &Scenario,
-    reached: &dyn Fn(&WheelState) -> bool,
-    max_m: f64,
-) -> Result<Vec<(f64, WheelState)>, PlannerError> {
-    with_reference_trajectories(scenario, |_, trajectories| {
-        let first = trajectories
-            .first()
-            .ok_or_else(|| PlannerError::Setup("the fleet has no wheels to follow".into()))?;
-        let mut traj = lock(first)?;
-        let mut path = Vec::new();
-        let mut k = 0;
-        loop {
-            while traj.steps.len() <= k && traj.failure.is_none() && !traj.stationary {
-                let next_m = traj.steps.last().map_or(0.0, |s| s.distance_m) + 1.0;
-                traj.extend_to(next_m);
-            }
-            if let Some(failure) = &traj.failure {
-                return Err(PlannerError::Setup(format!("wheel trajectory: {failure}")));
-            }
-            let Some(step) = traj.steps.get(k) else {
-                // Stationary: no further wear.
-                return Ok(path);
-            };
-            let state = step.measures[0];
-            path.push((step.distance_m, state));
-            if reached(&state) || step.distance_m >= max_m {
-                return Ok(path);
-            }
-            k += 1;
-        }
-    })
-}
-
-/// Runs `read` on the reference wheel trajectories of `scenario` — per start set (its
-/// vehicle type's id), the trajectory in the friction collective's most probable state,
-/// with every wheel position on the vehicle mean and the rails against one wheel state.
-fn with_reference_trajectories<T>(
-    scenario: &Scenario,
-    read: impl FnOnce(&[String], &[&Mutex<WheelTrajectory<'_>>]) -> Result<T, PlannerError>,
-) -> Result<T, PlannerError> {
-    let mut scenario = scenario.clone();
-    scenario.planner.wheel_positions = WheelPositions::VehicleMean;
-    scenario.planner.rail_wheel_states = 1;
-    let options = PlanOptions {
-        samples: 1,
-        seed: scenario.run.seed,
-        threads: None,
-        shard: Shard::WHOLE,
-        max_minutes: None,
-        progress: false,
-    };
-    let p = prepare(&scenario, &options)?;
-    let t = build_trajectories(&scenario, &p)?;
-    let friction = &scenario.planner.friction;
-    let best = friction.iter().map(|f| f.1).fold(0.0, f64::max);
-    let state = scenario
-        .planner
-        .load_states()
-        .iter()
-        .position(|s| friction[s.friction].1 == best)
-        .unwrap_or(0);
-    let types: Vec<String> = p
-        .start_sets
-        .iter()
-        .map(|(vehicle_type, _)| scenario.fleet.vehicle_types[*vehicle_type].id.clone())
-        .collect();
-    let trajectories: Vec<_> = (0..p.start_sets.len())
-        .map(|set| &t.wheels[set][state])
-        .collect();
-    read(&types, &trajectories)
-}
-
-fn lock<'g, T>(m: &'g Mutex<T>) -> Result<std::sync::MutexGuard<'g, T>, PlannerError> {
-    m.lock()
-        .map_err(|_| PlannerError::Setup("a worker panicked".into()))
 }
 
 /// Runs the plan once per reprofiling policy, sharing the wear trajectories (the policy

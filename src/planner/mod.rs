@@ -10,6 +10,7 @@
 //! | wear loads of one cell (steady curving) | [`quasi_static`] |
 //! | reference wheel/rail trajectories = the wear-load cache | [`trajectory`] |
 //! | the own fleet's wheel states the rails wear against | [`rail_wheels`] |
+//! | the reference wheel read alone (`wheel-states`, validate's wheel sites) | [`reference`] |
 //! | one Monte Carlo sample | [`sample`] |
 //! | the run: layout, rayon over samples, shards | [`engine`] |
 //! | per-sample records (the partial accumulators) | [`record`] |
@@ -29,6 +30,7 @@ pub mod prewarm;
 pub mod quasi_static;
 pub mod rail_wheels;
 pub mod record;
+pub mod reference;
 pub mod sample;
 pub mod seeds;
 pub mod settings;

@@ -3,7 +3,7 @@
 //! mean line reach a flange thickness Sd of 22 mm after about 80 000 km). Each site is a
 //! bundled planner scenario; its reference wheel trajectory (the planner's own: vehicle-mean
 //! wheel, the friction collective's most probable state, median wear factor, no turning,
-//! [`crate::planner::engine::reference_wheel_path`]) is run from new until the measure
+//! [`crate::planner::reference::reference_wheel_path`]) is run from new until the measure
 //! reaches the limit, and the distance is read by linear interpolation between wear steps.
 //!
 //! ```toml
@@ -26,7 +26,7 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 
 use super::spec::ValidationFileError;
-use crate::planner::engine::reference_wheel_path;
+use crate::planner::reference::reference_wheel_path;
 use crate::planner::trajectory::WheelState;
 use crate::profile::MM;
 use crate::scenario::Scenario;

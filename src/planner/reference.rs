@@ -1,0 +1,147 @@
+//! The planner's reference wheel trajectories read on their own, outside a forecast: the
+//! vehicle-mean wheel of each start set in the friction collective's most probable state, at
+//! the median wear factor, without turning — the wheel `railwear wheel-states` writes after
+//! given distances (worn wheel classes for cases, e.g. seed 001's A32 at ≈ 28 000 and
+//! ≈ 51 000 km), and the path of its measures until a limit (`railwear validate`'s wheel
+//! sites, e.g. seed 002's Minuetto reaching Sd 22 mm).
+//!
+//! Units: m of reference distance; profiles in the wheel's own frame.
+
+use std::sync::Mutex;
+
+use crate::planner::engine::{build_trajectories, prepare, PlanOptions, PlannerError};
+use crate::planner::rail_wheels::nearest_step;
+use crate::planner::settings::WheelPositions;
+use crate::planner::shard::Shard;
+use crate::planner::trajectory::{WheelState, WheelTrajectory};
+use crate::profile::Profile;
+use crate::scenario::Scenario;
+
+/// A wheel state of a reference trajectory, as `railwear wheel-states` writes it.
+#[derive(Debug, Clone)]
+pub struct ReferenceWheelState {
+    pub vehicle_type: String,
+    /// Index of the vehicle type's start set (distinct initial wheels) in fleet order.
+    pub start_set: usize,
+    /// The distance asked for and the trajectory step's own distance (nearest step), m.
+    pub asked_m: f64,
+    pub distance_m: f64,
+    /// The vehicle's mean wheel (`wheel_positions = "vehicle_mean"`: every position alike).
+    pub profile: Profile,
+}
+
+/// The reference wheel profile of every start set of `scenario` after each distance of
+/// `distances_m`, on the planner's own wheel trajectory: the vehicle-mean wheel (one
+/// profile per vehicle under the mean load of its wheels, as seeds 000 and 002 average
+/// their wear), in the friction collective's most probable state, at the median wear
+/// factor, without turning. For cases that need a fleet's worn wheels (e.g. seed 001's
+/// wheel classes at ≈ 28 000 and ≈ 51 000 km) from railwear's own wheel evolution.
+pub fn reference_wheel_states(
+    scenario: &Scenario,
+    distances_m: &[f64],
+) -> Result<Vec<ReferenceWheelState>, PlannerError> {
+    with_reference_trajectories(scenario, |start_sets, trajectories| {
+        let mut out = Vec::new();
+        for (set, (vehicle_type, traj)) in start_sets.iter().zip(trajectories).enumerate() {
+            let mut traj = lock(traj)?;
+            for &asked_m in distances_m {
+                traj.extend_to(asked_m);
+                if let Some(failure) = &traj.failure {
+                    return Err(PlannerError::Setup(format!("wheel trajectory: {failure}")));
+                }
+                let step = &traj.steps[nearest_step(&traj, asked_m)];
+                out.push(ReferenceWheelState {
+                    vehicle_type: vehicle_type.clone(),
+                    start_set: set,
+                    asked_m,
+                    distance_m: step.distance_m,
+                    profile: step.profiles[0].clone(),
+                });
+            }
+        }
+        Ok(out)
+    })
+}
+
+/// The measures of the first start set's reference wheel (as [`reference_wheel_states`]:
+/// vehicle mean, most probable friction state, median wear factor, no turning) at every wear
+/// step, (distance m, state), from new until the first step at which `reached` holds, or
+/// until `max_m`: the distance a fleet's wheels take to reach a limit (seed 002: Sd 22 mm
+/// after ≈ 80 000 km on the Minuetto's mean line).
+pub fn reference_wheel_path(
+    scenario: &Scenario,
+    reached: &dyn Fn(&WheelState) -> bool,
+    max_m: f64,
+) -> Result<Vec<(f64, WheelState)>, PlannerError> {
+    with_reference_trajectories(scenario, |_, trajectories| {
+        let first = trajectories
+            .first()
+            .ok_or_else(|| PlannerError::Setup("the fleet has no wheels to follow".into()))?;
+        let mut traj = lock(first)?;
+        let mut path = Vec::new();
+        let mut k = 0;
+        loop {
+            while traj.steps.len() <= k && traj.failure.is_none() && !traj.stationary {
+                let next_m = traj.steps.last().map_or(0.0, |s| s.distance_m) + 1.0;
+                traj.extend_to(next_m);
+            }
+            if let Some(failure) = &traj.failure {
+                return Err(PlannerError::Setup(format!("wheel trajectory: {failure}")));
+            }
+            let Some(step) = traj.steps.get(k) else {
+                // Stationary: no further wear.
+                return Ok(path);
+            };
+            let state = step.measures[0];
+            path.push((step.distance_m, state));
+            if reached(&state) || step.distance_m >= max_m {
+                return Ok(path);
+            }
+            k += 1;
+        }
+    })
+}
+
+/// Runs `read` on the reference wheel trajectories of `scenario` — per start set (its
+/// vehicle type's id), the trajectory in the friction collective's most probable state,
+/// with every wheel position on the vehicle mean and the rails against one wheel state.
+fn with_reference_trajectories<T>(
+    scenario: &Scenario,
+    read: impl FnOnce(&[String], &[&Mutex<WheelTrajectory<'_>>]) -> Result<T, PlannerError>,
+) -> Result<T, PlannerError> {
+    let mut scenario = scenario.clone();
+    scenario.planner.wheel_positions = WheelPositions::VehicleMean;
+    scenario.planner.rail_wheel_states = 1;
+    let options = PlanOptions {
+        samples: 1,
+        seed: scenario.run.seed,
+        threads: None,
+        shard: Shard::WHOLE,
+        max_minutes: None,
+        progress: false,
+    };
+    let p = prepare(&scenario, &options)?;
+    let t = build_trajectories(&scenario, &p)?;
+    let friction = &scenario.planner.friction;
+    let best = friction.iter().map(|f| f.1).fold(0.0, f64::max);
+    let state = scenario
+        .planner
+        .load_states()
+        .iter()
+        .position(|s| friction[s.friction].1 == best)
+        .unwrap_or(0);
+    let types: Vec<String> = p
+        .start_sets
+        .iter()
+        .map(|(vehicle_type, _)| scenario.fleet.vehicle_types[*vehicle_type].id.clone())
+        .collect();
+    let trajectories: Vec<_> = (0..p.start_sets.len())
+        .map(|set| &t.wheels[set][state])
+        .collect();
+    read(&types, &trajectories)
+}
+
+fn lock<'g, T>(m: &'g Mutex<T>) -> Result<std::sync::MutexGuard<'g, T>, PlannerError> {
+    m.lock()
+        .map_err(|_| PlannerError::Setup("a worker panicked".into()))
+}
