@@ -359,7 +359,7 @@ struct CellTally {
 /// from the last converged geometry to the current one through 1, then 3 intermediate
 /// states (blends of the two, [`Profile::blended`]). Two tries bound the cost of a failure
 /// to four intermediate solves, each with contact tables of its own.
-const CONTINUATION_SUBSTEPS: [usize; 2] = [2, 4];
+pub const CONTINUATION_SUBSTEPS: [usize; 2] = [2, 4];
 
 #[derive(Clone, Copy)]
 struct WheelProfiles<'p> {

@@ -16,7 +16,8 @@
 //! unchanged. Tolerance 1e-9 m on Sd, Sh, qR and on the depth at every grid point (1/50 000
 //! of one step's 0.05 mm): the planner's cell carries the length-weighted mean curvature and
 //! speed of the ring's arcs, equal to the section's to within rounding, and the two paths
-//! otherwise run the same arithmetic.
+//! otherwise run the same arithmetic — including the profile continuation of a solve that
+//! fails from every start (rewritten here on the public API).
 //!
 //! The second test does the same with time-domain loads (`loads = { model = "time_domain" }`)
 //! against `railwear simulate` itself: a case file on the planner's cell track of that curve,
@@ -35,12 +36,14 @@ use railwear::planner::record::{
 };
 use railwear::planner::settings::{LoadModel, TimeDomainSettings};
 use railwear::planner::time_domain::{CellTrackLayout, TimeDomainCore};
+use railwear::planner::trajectory::CONTINUATION_SUBSTEPS;
 use railwear::planner::Shard;
 use railwear::profile::io::{read_profile, ReadOptions};
 use railwear::profile::measures::wheel_measures;
 use railwear::profile::{Profile, ProfileKind};
 use railwear::scenario::Scenario;
 use railwear::simulate::prepare;
+use railwear::vehicle::curving::WarmStart;
 use railwear::vehicle::setup::Rails;
 use railwear::vehicle::VehicleModel;
 use railwear::wear::{
@@ -68,6 +71,44 @@ struct SteadyCurve<'a> {
     case: CurveCase,
     axles: usize,
     last: Option<CellLoads>,
+    /// The wheel profile the last equilibrium converged on.
+    converged_on: Option<Profile>,
+}
+
+impl SteadyCurve<'_> {
+    /// The planner's profile continuation after a solve that failed from every start: the
+    /// last equilibrium followed from the wheel it converged on to `wheel` through
+    /// `CONTINUATION_SUBSTEPS` blends, each solved from the last alone, then `wheel`'s own
+    /// loads from the last blend (`planner::trajectory`'s order of work, rewritten here on
+    /// the public API).
+    fn continued(&mut self, wheel: &Profile, warm: &WarmStart) -> Option<CellLoads> {
+        let from = self.converged_on.clone()?;
+        if &from == wheel {
+            return None;
+        }
+        let wheels = vec![wheel.clone(); 2 * self.axles];
+        'substeps: for n in CONTINUATION_SUBSTEPS {
+            let mut state = warm.clone();
+            for k in 1..n {
+                let blend = from.blended(wheel, k as f64 / n as f64).ok()?;
+                let blends = vec![blend; 2 * self.axles];
+                match self
+                    .core
+                    .follow_on_geometry(&blends, &self.rails, &self.case, &state)
+                {
+                    Ok(next) => state = next,
+                    Err(_) => continue 'substeps,
+                }
+            }
+            if let Ok(l) = self
+                .core
+                .loads(&wheels, &self.rails, &self.case, false, Some(&state))
+            {
+                return Some(l);
+            }
+        }
+        None
+    }
 }
 
 impl WearLoadProvider for SteadyCurve<'_> {
@@ -83,19 +124,33 @@ impl WearLoadProvider for SteadyCurve<'_> {
                 self.core
                     .loads(&wheels, &self.rails, &self.case, true, None)?
             }
-            // A stalled warm start: the loads of the previous state, as the planner's
-            // cells do (the profiles are one step apart).
-            Err(_) => self
-                .last
-                .clone()
-                .expect("a warm start has a previous state"),
+            // A stalled warm start: the profile continuation, else the loads of the
+            // previous state, as the planner's cells do (the profiles are one step apart).
+            Err(_) => match self.continued(wheel, warm.as_ref().expect("a warm start")) {
+                Some(l) => l,
+                None => {
+                    let previous = self
+                        .last
+                        .clone()
+                        .expect("a warm start has a previous state");
+                    self.last = Some(previous.clone());
+                    return pair_loads(&previous);
+                }
+            },
         };
-        let weighted: Vec<(&WearLoad, f64)> = loads.wheels.iter().map(|l| (l, 1.0)).collect();
-        let wheel = WearLoad::weighted_average(&weighted).ok_or(EvolutionError::NoWear)?;
-        let rail = loads.rails[Side::Right.index()].clone();
+        self.converged_on = Some(wheel.clone());
+        let out = pair_loads(&loads);
         self.last = Some(loads);
-        Ok(PairLoads { wheel, rail })
+        out
     }
+}
+
+/// The mean wheel load and the outer (right) rail's load of a cell.
+fn pair_loads(loads: &CellLoads) -> Result<PairLoads, EvolutionError> {
+    let weighted: Vec<(&WearLoad, f64)> = loads.wheels.iter().map(|l| (l, 1.0)).collect();
+    let wheel = WearLoad::weighted_average(&weighted).ok_or(EvolutionError::NoWear)?;
+    let rail = loads.rails[Side::Right.index()].clone();
+    Ok(PairLoads { wheel, rail })
 }
 
 /// The planner's sample against the simulation's snapshots: Sd, Sh, qR and the depth at every
@@ -257,6 +312,7 @@ fn the_planner_reproduces_the_single_section_simulation_with_inputs_fixed() {
         case: ring_case(None),
         axles: model.wheelsets.len(),
         last: None,
+        converged_on: None,
     };
     let snapshots = evolve_past_the_planner(&mut provider, &wheel, &rail, &scenario, out, 2000e3);
     assert!(snapshots.len() > 5, "{} steps only", snapshots.len());
