@@ -188,7 +188,7 @@ pub struct WheelTrajectory<'a> {
     /// The state no longer changes (no wear in any cell).
     pub stationary: bool,
     pub evaluations: u64,
-    /// Solves that failed from every start and took the previous state's loads of their cell.
+    /// What its cell solves did besides converging directly.
     tally: CellTally,
     last_good: Vec<Option<CellLoads>>,
     converged_on: Vec<Option<ConvergedOn>>,
@@ -327,10 +327,15 @@ struct ConvergedOn {
 }
 
 impl ConvergedOn {
+    /// Whether this is the geometry of `wheels` on `rails`.
+    fn is(&self, wheels: &[Profile], rails: &Rails) -> bool {
+        self.wheels.as_slice() == wheels && self.rails == rails.profiles
+    }
+
     /// Remembers `wheels` and `rails` (cloning only what changed).
     fn remember(slot: &mut Option<ConvergedOn>, wheels: &[Profile], rails: &Rails) {
         match slot {
-            Some(c) if c.wheels.as_slice() == wheels && c.rails == rails.profiles => {}
+            Some(c) if c.is(wheels, rails) => {}
             _ => {
                 *slot = Some(ConvergedOn {
                     wheels: wheels.to_vec(),
@@ -370,7 +375,7 @@ struct WheelProfiles<'p> {
 /// Loads of one cell: a Newton solve warm-started from the cell's previous equilibrium, then
 /// from the other flanges and from the centred vehicle; if all stall, the equilibrium is
 /// followed from the geometry the previous one converged on to the current one in sub-steps
-/// ([`continued_start`], issue 15: the branch the cell was on, so that a mirrored case takes
+/// ([`continued_loads`], issue 15: the branch the cell was on, so that a mirrored case takes
 /// the mirrored branch); if that fails too, the solve fails and the cell takes its loads of
 /// the previous state (profiles one step apart), counted in `reused`. On the first state: a
 /// solve from the centred vehicle, then from a gentler curve, then with the settling run.
@@ -411,7 +416,7 @@ fn cell_loads(
             Some(previous) => {
                 if let Some(l) = start.as_ref().and_then(|warm| {
                     let from = converged_on.as_ref()?;
-                    if from.wheels.as_slice() == geometry && from.rails == rails.profiles {
+                    if from.is(geometry, rails) {
                         return None;
                     }
                     tally.continuations_tried += 1;
