@@ -47,7 +47,7 @@ use super::fastsim::{
 };
 use super::kalker::kalker_coefficients_unchecked;
 use super::local::{LocalSolution, PatchElement, SlipState};
-use super::tangential::{PatchProblem, TangentialForces};
+use super::patch_problem::{PatchProblem, TangentialForces};
 
 /// Grid of a FaStrip solve.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -30,7 +30,7 @@ use serde::{Deserialize, Serialize};
 use super::error::ContactError;
 use super::kalker::{kalker_coefficients_unchecked, KalkerCoefficients};
 use super::local::{LocalSolution, PatchElement, SlipState, Strip};
-use super::tangential::{PatchProblem, TangentialForces};
+use super::patch_problem::{PatchProblem, TangentialForces};
 
 /// Largest grid accepted (cells): 1000 × 1000; beyond this a patch solve is a mistake.
 pub const MAX_GRID_CELLS: usize = 1_000_000;

@@ -17,7 +17,8 @@
 //! | Kik–Piotrowski semi-Hertzian normal contact | [`mod@kik_piotrowski`] |
 //! | a wheel's load shared among its points; `NormalModel` | [`normal`] |
 //! | Kalker's coefficients, linear theory | [`kalker`] |
-//! | tangential problem, model enum, dispatch | [`tangential`] |
+//! | tangential problem and its result (sign conventions) | [`patch_problem`] |
+//! | tangential model enum, dispatch | [`tangential`] |
 //! | Shen–Hedrick–Elkins | [`she`] |
 //! | Polach | [`mod@polach`] |
 //! | local grid solution | [`local`] |
@@ -40,7 +41,7 @@
 //! **Contact frame** (every patch model): x along the track in the running direction, n the
 //! contact normal from the rail into the wheel, y = n × x; leading edge at x = +a. Creepages
 //! are the wheel's rigid slip relative to the rail over the rolling speed; forces are those on
-//! the wheel and oppose the slip (F_x = −G c² C11 ξ for small ξ). See [`tangential`].
+//! the wheel and oppose the slip (F_x = −G c² C11 ξ for small ξ). See [`patch_problem`].
 
 pub mod creepage;
 pub mod elliptic;
@@ -54,6 +55,7 @@ pub mod kik_piotrowski;
 pub mod local;
 pub mod material;
 pub mod normal;
+pub mod patch_problem;
 pub mod polach;
 pub mod she;
 pub mod table;
@@ -78,7 +80,8 @@ pub use kik_piotrowski::{
 pub use local::{LocalSolution, PatchElement, SlipState, Strip};
 pub use material::Material;
 pub use normal::{hertz_load_sharing, normal_contact, HertzWheelLoad, NormalModel, NormalPatch};
+pub use patch_problem::{PatchProblem, TangentialForces};
 pub use polach::{polach, PolachParams};
 pub use she::{kalker_linear, shen_hedrick_elkins};
 pub use table::{ContactTable, ContactTableKey, ProfileId, ShiftRange};
-pub use tangential::{solve_tangential, PatchProblem, TangentialForces, TangentialModel};
+pub use tangential::{solve_tangential, TangentialModel};

@@ -32,8 +32,8 @@ use serde::{Deserialize, Serialize};
 
 use super::error::{in_range, ContactError};
 use super::kalker::kalker_coefficients_unchecked;
+use super::patch_problem::{PatchProblem, TangentialForces};
 use super::she::global_result;
-use super::tangential::{PatchProblem, TangentialForces};
 
 /// Friction falling with slip velocity: μ = μ0[(1 − A)e^{−B w} + A].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -13,7 +13,7 @@
 
 use super::error::ContactError;
 use super::kalker::{kalker_coefficients_unchecked, linear_forces_with};
-use super::tangential::{PatchProblem, TangentialForces};
+use super::patch_problem::{PatchProblem, TangentialForces};
 
 /// Kalker's linear forces for the patch.
 pub fn kalker_linear(problem: &PatchProblem) -> Result<TangentialForces, ContactError> {

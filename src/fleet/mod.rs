@@ -11,11 +11,12 @@
 //! * [`payload`] — load-factor distributions;
 //! * [`reprofiling`] — limits, turning and scrap.
 //!
-//! The fleet file also holds the operation model (`[operation]`), which the operation module
-//! reads and resolves against the network.
+//! * [`operation_spec`] — the operation model as the fleet file writes it (`[operation]`),
+//!   which the operation module resolves against the network.
 
 pub mod error;
 pub mod model;
+pub mod operation_spec;
 pub mod payload;
 pub mod reprofiling;
 pub mod spec;

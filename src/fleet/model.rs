@@ -6,13 +6,13 @@ use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
 
 use super::error::{FleetError, FleetFileError};
+use super::operation_spec::OperationSpec;
 use super::payload::LoadFactor;
 use super::reprofiling::ReprofilingPolicy;
 use super::spec::{
     ClassVariationSpec, FleetSpec, OtherTrafficSpec, VehicleSeriesSpec, VehicleSide, VehicleSpec,
     VehicleTypeSpec, WheelClassSpec,
 };
-use crate::operation::spec::OperationSpec;
 use crate::profile::io::{read_profile, ReadOptions};
 use crate::profile::{ProfileKind, MM};
 

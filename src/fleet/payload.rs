@@ -110,78 +110,17 @@ impl LoadFactorSpec {
     }
 }
 
-/// Checks an empirical distribution's values and weights; returns values and cumulative
-/// weights normalised to end at 1.
-pub(crate) fn empirical(
+/// The checked values and cumulative weights of an empirical load factor
+/// ([`crate::stats::empirical`]), its problems as the fleet file's errors.
+fn empirical(
     key: &str,
     values: &[f64],
     weights: Option<&[f64]>,
 ) -> Result<(Vec<f64>, Vec<f64>), FleetError> {
-    if values.is_empty() {
-        return Err(FleetError::invalid(
-            format!("{key}.values"),
-            "an empirical distribution needs at least one value",
-        ));
-    }
-    for (i, v) in values.iter().enumerate() {
-        if !v.is_finite() {
-            return Err(FleetError::value(
-                format!("{key}.values[{i}]"),
-                *v,
-                "",
-                "must be finite",
-            ));
-        }
-    }
-    let weights: Vec<f64> = match weights {
-        Some(w) if w.len() != values.len() => {
-            return Err(FleetError::invalid(
-                format!("{key}.weights"),
-                format!("{} weights for {} values", w.len(), values.len()),
-            ))
-        }
-        Some(w) => w.to_vec(),
-        None => vec![1.0; values.len()],
-    };
-    for (i, w) in weights.iter().enumerate() {
-        if !(w.is_finite() && *w >= 0.0) {
-            return Err(FleetError::value(
-                format!("{key}.weights[{i}]"),
-                *w,
-                "",
-                "weights must be finite and not negative",
-            ));
-        }
-    }
-    let total: f64 = weights.iter().sum();
-    if total <= 0.0 {
-        return Err(FleetError::invalid(
-            format!("{key}.weights"),
-            "the weights sum to zero",
-        ));
-    }
-    let mut acc = 0.0;
-    let cumulative = weights
-        .iter()
-        .map(|w| {
-            acc += w / total;
-            acc
-        })
-        .collect();
-    Ok((values.to_vec(), cumulative))
-}
-
-/// Draws from values with cumulative weights (last entry 1).
-pub(crate) fn draw_empirical<R: Rng + ?Sized>(
-    values: &[f64],
-    cumulative: &[f64],
-    rng: &mut R,
-) -> f64 {
-    let u: f64 = rng.random();
-    let i = cumulative
-        .partition_point(|&c| c <= u)
-        .min(values.len() - 1);
-    values[i]
+    crate::stats::empirical(key, values, weights).map_err(|e| match e.value {
+        Some(v) => FleetError::value(e.key, v, "", e.reason),
+        None => FleetError::invalid(e.key, e.reason),
+    })
 }
 
 impl LoadFactor {
@@ -190,7 +129,7 @@ impl LoadFactor {
             LoadFactor::Deterministic(v) => *v,
             LoadFactor::Uniform(lo, hi) => lo + (hi - lo) * rng.random::<f64>(),
             LoadFactor::Beta { dist, .. } => dist.sample(rng),
-            LoadFactor::Empirical(v, c) => draw_empirical(v, c, rng),
+            LoadFactor::Empirical(v, c) => crate::stats::draw_empirical(v, c, rng),
         }
     }
 

@@ -53,8 +53,8 @@ use std::collections::BTreeMap;
 
 use serde::Deserialize;
 
+use super::operation_spec::OperationSpec;
 use super::payload::LoadFactorSpec;
-use crate::operation::spec::OperationSpec;
 
 /// A whole fleet file.
 #[derive(Debug, Clone, Deserialize)]

@@ -6,8 +6,8 @@ use rand::Rng;
 use rand_distr::{Distribution, Exp, Gamma, LogNormal, Weibull};
 
 use super::error::OperationError;
-use super::spec::SojournSpec;
-use crate::fleet::payload::{draw_empirical, empirical};
+use crate::fleet::operation_spec::SojournSpec;
+use crate::stats::{draw_empirical, empirical};
 
 /// Seconds per minute.
 const MINUTE: f64 = 60.0;

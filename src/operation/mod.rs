@@ -8,7 +8,8 @@
 //!
 //! Stages, one file each:
 //!
-//! * [`spec`] — the `[operation]` table of fleet files (documented there);
+//! * [`crate::fleet::operation_spec`] — the `[operation]` table of fleet files (documented
+//!   there; it is part of the fleet file, so it sits below this module);
 //! * [`distribution`] — sojourn distributions (rand_distr) with exact means;
 //! * [`kernel`] — [`SemiMarkovKernel`]: P, F_ij, stationary vector (nalgebra), long-run
 //!   time fractions π_i m_i / Σ π_k m_k;
@@ -26,8 +27,8 @@ pub mod error;
 pub mod history;
 pub mod kernel;
 pub mod model;
-pub mod spec;
 
+pub use crate::fleet::operation_spec::{OperationSpec, SojournSpec};
 pub use accounting::{
     curve_class_label, curve_class_of, rail_of_side_a, ExposureCell, PassageAccount, RailTraffic,
     WheelSectionKm, CURVE_BANDS_M, CURVE_CLASSES,
@@ -40,4 +41,3 @@ pub use history::{
 };
 pub use kernel::SemiMarkovKernel;
 pub use model::{OperationModel, Route, Service, ServicePeriod, DAY_S, HOUR_S};
-pub use spec::{OperationSpec, SojournSpec};

@@ -19,7 +19,7 @@ use petgraph::graph::NodeIndex;
 use super::distribution::Sojourn;
 use super::error::OperationError;
 use super::kernel::{cumulative_row, SemiMarkovKernel};
-use super::spec::{OperationSpec, TransitionSpec};
+use crate::fleet::operation_spec::{OperationSpec, ServiceSpec, TransitionSpec};
 use crate::network::{Network, Traversal};
 
 /// Seconds per hour and per day.
@@ -434,7 +434,7 @@ type Distribution<'a> =
     dyn Fn(&str, &BTreeMap<String, f64>) -> Result<Vec<f64>, OperationError> + 'a;
 
 fn resolve_service(
-    s: &super::spec::ServiceSpec,
+    s: &ServiceSpec,
     routes: &[Route],
     state_routes: &[usize],
     lookup: &dyn Fn(&str, &str) -> Result<usize, OperationError>,

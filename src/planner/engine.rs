@@ -37,7 +37,6 @@ use crate::planner::record::{
 use crate::planner::sample::{
     draw_load_state, other_traffic_tracks, run_sample, SampleContext, Trajectories,
 };
-use crate::planner::settings::{CellSource, LoadModel, LoadState, StepDepth, WheelPositions};
 use crate::planner::shard::Shard;
 use crate::planner::time_domain::TimeDomainCore;
 use crate::planner::trajectory::{
@@ -45,6 +44,9 @@ use crate::planner::trajectory::{
 };
 use crate::profile::io::{read_profile, ReadOptions};
 use crate::profile::{Profile, ProfileKind};
+use crate::scenario::planner_settings::{
+    CellSource, LoadModel, LoadState, StepDepth, WheelPositions,
+};
 use crate::scenario::Scenario;
 use crate::vehicle::setup::Rails;
 use crate::vehicle::VehicleModel;

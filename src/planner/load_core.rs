@@ -1,7 +1,7 @@
 //! The closed set of the planner's deterministic cores: what turns a vehicle's current wheel
 //! profiles, its rails and a load cell into wear loads. The trajectories hold one
 //! ([`crate::planner::trajectory`]); the scenario's `[planner] loads` picks which
-//! ([`crate::planner::settings::LoadModel`]).
+//! ([`crate::scenario::planner_settings::LoadModel`]).
 //!
 //! * [`QuasiStaticCore`]: steady curving on ideal track (Newton, warm-started).
 //! * [`TimeDomainCore`]: a time-domain run through the cell's curve with an irregularity

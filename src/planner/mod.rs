@@ -33,7 +33,6 @@ pub mod record;
 pub mod reference;
 pub mod sample;
 pub mod seeds;
-pub mod settings;
 pub mod shard;
 pub mod step_check;
 pub mod study;

@@ -11,10 +11,10 @@ use std::sync::Mutex;
 
 use crate::planner::engine::{build_trajectories, prepare, PlanOptions, PlannerError};
 use crate::planner::rail_wheels::nearest_step;
-use crate::planner::settings::WheelPositions;
 use crate::planner::shard::Shard;
 use crate::planner::trajectory::{WheelState, WheelTrajectory};
 use crate::profile::Profile;
+use crate::scenario::planner_settings::WheelPositions;
 use crate::scenario::Scenario;
 
 /// A wheel state of a reference trajectory, as `railwear wheel-states` writes it.

@@ -28,8 +28,8 @@ use crate::planner::record::{
     SampledInputs, TimeToLimitRow, TurningRow, WheelMeasureRow, WheelObservation,
 };
 use crate::planner::seeds::{sample_rng, Purpose};
-use crate::planner::settings::LoadModel;
 use crate::planner::trajectory::{RailTrajectory, WheelState, WheelTrajectory};
+use crate::scenario::planner_settings::LoadModel;
 use crate::scenario::Scenario;
 
 /// Seconds per day.
@@ -92,7 +92,7 @@ pub fn draw_realisation(seed: u64, sample: u32, loads: &LoadModel) -> Option<u32
     }
 }
 
-/// The load state of a sample: index into [`crate::planner::settings::PlannerSettings::load_states`].
+/// The load state of a sample: index into [`crate::scenario::planner_settings::PlannerSettings::load_states`].
 pub fn draw_load_state(s: &crate::scenario::Scenario, sample: u32) -> usize {
     let friction = draw_friction(s.run.seed, sample, &s.planner.friction);
     let realisation = draw_realisation(s.run.seed, sample, &s.planner.loads);

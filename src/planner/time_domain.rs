@@ -33,8 +33,8 @@ use crate::network::{IrregularitySource, Network};
 use crate::planner::quasi_static::{
     cell_vehicle, fleet_wheel, mean_node_spacing, CellLoads, CellVehicle, CurveCase,
 };
-use crate::planner::settings::TimeDomainSettings;
 use crate::profile::Profile;
+use crate::scenario::planner_settings::TimeDomainSettings;
 use crate::simulate::{
     seizure_pressure_of, wear_fastsim_options, LocalPatchModel, PatchPlace, PatchWear,
     PressureDiagnostics,

@@ -31,6 +31,8 @@
 //!   whose p_j vary (schedule or Dirichlet);
 //! * (d) both change — simulated vehicles with stochastic operation or varying p_j.
 
+pub mod planner_settings;
+
 use std::path::{Path, PathBuf};
 
 use rand::SeedableRng;
@@ -51,9 +53,9 @@ pub struct ScenarioSpec {
     pub run: RunSpec,
     #[serde(default)]
     pub virtual_track: Option<VirtualTrackSpec>,
-    /// The planner's settings (documented in [`crate::planner::settings`]).
+    /// The planner's settings (documented in [`crate::scenario::planner_settings`]).
     #[serde(default)]
-    pub planner: Option<crate::planner::settings::PlannerSpec>,
+    pub planner: Option<crate::scenario::planner_settings::PlannerSpec>,
 }
 
 /// `[scenario]`.
@@ -142,7 +144,7 @@ pub enum ScenarioError {
         reason: &'static str,
     },
     #[error(transparent)]
-    Planner(#[from] crate::planner::settings::PlannerSettingsError),
+    Planner(#[from] crate::scenario::planner_settings::PlannerSettingsError),
     #[error(transparent)]
     Network(#[from] NetworkFileError),
     #[error(transparent)]
@@ -181,7 +183,7 @@ pub struct Scenario {
     pub run: RunSpec,
     pub virtual_track: VirtualTrackOptions,
     pub case: OperationalCase,
-    pub planner: crate::planner::settings::PlannerSettings,
+    pub planner: crate::scenario::planner_settings::PlannerSettings,
 }
 
 /// One Monte Carlo sample of operation: the histories and what they put on the rails.
@@ -221,7 +223,7 @@ impl Scenario {
                 reason: "the horizon must be at least one day",
             });
         }
-        let planner = crate::planner::settings::PlannerSettings::from_spec(
+        let planner = crate::scenario::planner_settings::PlannerSettings::from_spec(
             &spec.planner.clone().unwrap_or_default(),
             spec.run.horizon_days as f64,
             label,

@@ -1,16 +1,18 @@
 //! Statistics for the Monte Carlo aggregation, free of railway terms: mergeable mean and
 //! variance accumulators (Welford's update, Chan et al.'s pairwise merge), exact quantiles of
-//! a sample set, quadrature weights, and manifolds — one accumulator per position of a common grid.
+//! a sample set, quadrature weights, empirical distributions, and manifolds — one accumulator per position of a common grid.
 //!
 //! Reproducibility: floating-point merges depend on their order, so callers reduce in a
 //! fixed order (by sample index); then one pass, any thread count and any sharding give the
 //! same bits.
 
+pub mod empirical;
 pub mod manifold;
 pub mod moments;
 pub mod quadrature;
 pub mod quantile;
 
+pub use empirical::{draw_empirical, empirical, EmpiricalError};
 pub use manifold::Manifold;
 pub use moments::MeanVariance;
 pub use quadrature::trapezoid_weights;

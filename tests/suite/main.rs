@@ -14,6 +14,7 @@ mod contact_hertz;
 mod contact_kik_piotrowski;
 mod contact_no_alloc;
 mod contact_tangential;
+mod layering;
 mod minuetto_scenario;
 mod network_validation;
 mod network_virtual_track;

@@ -34,13 +34,13 @@ use railwear::planner::quasi_static::{
 use railwear::planner::record::{
     PlanResult, ProfileGrid, SampleOutcome, SampleOutput, SampleRecord,
 };
-use railwear::planner::settings::{LoadModel, TimeDomainSettings};
 use railwear::planner::time_domain::{CellTrackLayout, TimeDomainCore};
 use railwear::planner::trajectory::CONTINUATION_SUBSTEPS;
 use railwear::planner::Shard;
 use railwear::profile::io::{read_profile, ReadOptions};
 use railwear::profile::measures::wheel_measures;
 use railwear::profile::{Profile, ProfileKind};
+use railwear::scenario::planner_settings::{LoadModel, TimeDomainSettings};
 use railwear::scenario::Scenario;
 use railwear::simulate::prepare;
 use railwear::vehicle::curving::WarmStart;

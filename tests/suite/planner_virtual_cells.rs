@@ -23,8 +23,8 @@ use railwear::operation::SampleSettings;
 use railwear::planner::cells::{wheel_cells, WheelCell, REFERENCE_SAMPLE};
 use railwear::planner::engine::{plan, PlanOptions};
 use railwear::planner::record::{PlanResult, SampleOutcome};
-use railwear::planner::settings::CellSource;
 use railwear::planner::Shard;
+use railwear::scenario::planner_settings::CellSource;
 use railwear::scenario::Scenario;
 use railwear::wear::StepStrategy;
 
