@@ -36,7 +36,7 @@ fn options(samples: u32, threads: usize) -> PlanOptions {
         threads: Some(threads),
         shard: Shard::WHOLE,
         max_minutes: None,
-        progress: false,
+        progress: Default::default(),
     }
 }
 

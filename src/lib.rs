@@ -18,6 +18,7 @@ pub mod network;
 pub mod operation;
 pub mod planner;
 pub mod profile;
+pub mod progress;
 pub mod report;
 pub mod scenario;
 pub mod simulate;

@@ -8,6 +8,7 @@ pub mod contact;
 pub mod network;
 pub mod operation;
 pub mod profile;
+pub mod progress;
 pub mod run;
 pub mod simulate;
 pub mod track;

@@ -120,7 +120,7 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
         threads: a.threads,
         shard: a.shard.unwrap_or(Shard::WHOLE),
         max_minutes: a.max_minutes,
-        progress: !a.quiet,
+        progress: super::progress::samples(a.quiet),
     };
     let result = plan(&scenario, &options)?;
     if a.step_check {
@@ -287,7 +287,7 @@ pub fn study(a: &StudyArgs) -> Result<(), CliError> {
         threads: a.threads,
         shard: Shard::WHOLE,
         max_minutes: None,
-        progress: !a.quiet,
+        progress: super::progress::samples(a.quiet),
     };
     let results = crate::planner::engine::plan_policies(&scenario, &options, &policies)?;
     let usable = scenario

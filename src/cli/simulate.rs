@@ -9,11 +9,13 @@ use std::path::PathBuf;
 use anyhow::anyhow;
 use clap::Args;
 
+use super::progress::Bar;
 use super::CliError;
 use crate::contact::Side;
 use crate::profile::measures::{radius_loss, wheel_measures};
 use crate::profile::wear_ops::worn_area;
 use crate::profile::MM;
+use crate::progress::SharedProgress;
 use crate::report::output::OutputDir;
 use crate::report::plot::{render, Line, LineFigure, LinePanel};
 use crate::report::profile_plot::{plot_profiles, LabelledProfile};
@@ -54,7 +56,8 @@ pub fn run(a: &SimulateArgs) -> Result<(), CliError> {
     );
     bar.set_message("first wear-load evaluation");
     bar.enable_steady_tick(std::time::Duration::from_millis(200));
-    let outcome = case.simulate_with_progress(Some(bar.clone()));
+    let progress = SharedProgress(std::sync::Arc::new(Bar(bar.clone())));
+    let outcome = case.simulate_with_progress(progress);
     bar.finish_and_clear();
     let (result, log) = outcome?;
     let seconds = started.elapsed().as_secs_f64();

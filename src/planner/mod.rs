@@ -22,8 +22,11 @@
 //! | per-sample random streams, shards | [`seeds`], [`shard`] |
 
 pub mod aggregate;
+pub mod build;
 pub mod cells;
+pub mod description;
 pub mod engine;
+pub mod load_cells;
 pub mod load_core;
 pub mod partial;
 pub mod prewarm;
@@ -39,6 +42,7 @@ pub mod study;
 pub mod time_domain;
 pub mod trajectory;
 pub mod virtual_check;
+pub mod wheel_layout;
 
 pub use aggregate::{FoldError, Forecast};
 pub use partial::{

@@ -9,7 +9,8 @@
 
 use std::sync::Mutex;
 
-use crate::planner::engine::{build_trajectories, prepare, PlanOptions, PlannerError};
+use crate::planner::build::build_trajectories;
+use crate::planner::engine::{prepare, PlanOptions, PlannerError};
 use crate::planner::rail_wheels::nearest_step;
 use crate::planner::shard::Shard;
 use crate::planner::trajectory::{WheelState, WheelTrajectory};
@@ -118,7 +119,7 @@ fn with_reference_trajectories<T>(
         threads: None,
         shard: Shard::WHOLE,
         max_minutes: None,
-        progress: false,
+        progress: Default::default(),
     };
     let p = prepare(&scenario, &options)?;
     let t = build_trajectories(&scenario, &p)?;
@@ -131,11 +132,12 @@ fn with_reference_trajectories<T>(
         .position(|s| friction[s.friction].1 == best)
         .unwrap_or(0);
     let types: Vec<String> = p
-        .start_sets
+        .starts
+        .sets
         .iter()
         .map(|(vehicle_type, _)| scenario.fleet.vehicle_types[*vehicle_type].id.clone())
         .collect();
-    let trajectories: Vec<_> = (0..p.start_sets.len())
+    let trajectories: Vec<_> = (0..p.starts.sets.len())
         .map(|set| &t.wheels[set][state])
         .collect();
     read(&types, &trajectories)

@@ -65,8 +65,11 @@ use crate::fleet::{Fleet, InitialProfile};
 use crate::network::{Direction, Network, VirtualTrack};
 use crate::operation::LeadingEnd;
 use crate::planner::cells::{travel_rails, STRAIGHT_RADIUS_M};
-use crate::planner::engine::{rails_of, PlannerError, ProfileFiles};
+use crate::planner::engine::PlannerError;
+use crate::planner::load_cells::rails_of;
 use crate::planner::quasi_static::{model_at_mean_payload, CurveCase, QuasiStaticCore};
+use crate::planner::wheel_layout::cached;
+use crate::profile::io::ProfileCache;
 use crate::profile::{Profile, ProfileKind};
 use crate::scenario::Scenario;
 use crate::vehicle::setup::Rails;
@@ -279,7 +282,7 @@ impl WearCheck {
     ) -> Result<Self, WearCheckError> {
         let network = &scenario.network;
         check_traffic(network, passes)?;
-        let mut files = ProfileFiles::new();
+        let mut files = ProfileCache::new();
         let (types, skipped_types) = checked_types(&scenario.fleet, &mut files)?;
         let mut check = WearCheck {
             types,
@@ -308,7 +311,7 @@ impl WearCheck {
 
     fn rails_index(
         &mut self,
-        files: &mut ProfileFiles,
+        files: &mut ProfileCache,
         network: &Network,
         section: usize,
         direction: Direction,
@@ -342,7 +345,7 @@ impl WearCheck {
         network: &Network,
         passes: &[[f64; 2]],
         vt: &VirtualTrack,
-        files: &mut ProfileFiles,
+        files: &mut ProfileCache,
         index: &mut SituationIndex,
     ) -> Result<(), WearCheckError> {
         let mut merged: HashMap<usize, usize> = HashMap::new();
@@ -391,7 +394,7 @@ impl WearCheck {
         &mut self,
         network: &Network,
         vt: &VirtualTrack,
-        files: &mut ProfileFiles,
+        files: &mut ProfileCache,
         index: &mut SituationIndex,
     ) -> Result<(), WearCheckError> {
         let rails = self.rails_index(files, network, 0, Direction::Forward)?;
@@ -711,7 +714,7 @@ fn check_traffic(network: &Network, passes: &[[f64; 2]]) -> Result<(), WearCheck
 /// the ids of those without.
 fn checked_types(
     fleet: &Fleet,
-    files: &mut ProfileFiles,
+    files: &mut ProfileCache,
 ) -> Result<(Vec<CheckedType>, Vec<String>), WearCheckError> {
     if fleet.vehicles.is_empty() {
         return Err(WearCheckError::NoVehicles {
@@ -733,7 +736,7 @@ fn checked_types(
                 InitialProfile::Class(c) => fleet.wheel_classes[*c].profile.clone(),
                 InitialProfile::File(p) => p.clone(),
             })
-            .map(|path| files.get(&path, ProfileKind::Wheel))
+            .map(|path| cached(files, &path, ProfileKind::Wheel))
             .collect::<Result<Vec<_>, _>>()?;
         let labels = vehicle
             .wheels

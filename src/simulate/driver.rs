@@ -11,6 +11,7 @@ use crate::contact::{
 use crate::profile::io::{read_profile, ReadOptions};
 use crate::profile::measures::{rail_wear, RailWear};
 use crate::profile::{Profile, ProfileKind};
+use crate::progress::SharedProgress;
 use crate::track::{
     irregularity_rng, ElementKind, IrregularityGenerator, IrregularityModel, IrregularitySpec,
     Section,
@@ -292,13 +293,13 @@ impl PreparedCase {
 
     /// Runs the case.
     pub fn simulate(&self) -> Result<(SimulationResult, Vec<ProviderCall>), SimulateError> {
-        self.simulate_with_progress(None)
+        self.simulate_with_progress(SharedProgress::silent())
     }
 
     /// Runs the case, reporting each wear-load evaluation on `progress`.
     pub fn simulate_with_progress(
         &self,
-        progress: Option<indicatif::ProgressBar>,
+        progress: SharedProgress,
     ) -> Result<(SimulationResult, Vec<ProviderCall>), SimulateError> {
         let mut provider = self.provider();
         provider.progress = progress;

@@ -21,6 +21,7 @@ use crate::contact::{
     fastrip, fastsim, FastripOptions, FastsimOptions, LocalSolution, PatchProblem, Side,
 };
 use crate::profile::Profile;
+use crate::progress::SharedProgress;
 use crate::vehicle::record::ContactRecord;
 use crate::vehicle::setup::{vehicle_contacts, Rails, TableCache};
 use crate::vehicle::{run, DynamicsSettings, RunOptions, TrackTable, VehicleModel};
@@ -188,7 +189,7 @@ pub struct DynamicsWearProvider<'a> {
     pub log: Vec<ProviderCall>,
     /// Ticked after every call with the evaluation count and its time (long cases run for
     /// many minutes; `railwear simulate` shows a spinner).
-    pub progress: Option<indicatif::ProgressBar>,
+    pub progress: SharedProgress,
     patch: PatchWear,
     /// The diagnostics of the call under way.
     pressure: PressureDiagnostics,
@@ -282,7 +283,7 @@ impl<'a> DynamicsWearProvider<'a> {
             rtol: 1e-4,
             cache: TableCache::new(),
             log: Vec::new(),
-            progress: None,
+            progress: SharedProgress::silent(),
             patch: PatchWear::new(),
             pressure: PressureDiagnostics::default(),
         }
@@ -405,15 +406,12 @@ impl WearLoadProvider for DynamicsWearProvider<'_> {
             seconds: started.elapsed().as_secs_f64(),
             pressure: self.pressure,
         });
-        if let Some(bar) = &self.progress {
-            bar.set_message(format!(
-                "wear-load evaluation {} ({} dynamics runs, {:.1} s)",
-                self.log.len(),
-                self.friction.len(),
-                started.elapsed().as_secs_f64()
-            ));
-            bar.tick();
-        }
+        self.progress.note(&format!(
+            "wear-load evaluation {} ({} dynamics runs, {:.1} s)",
+            self.log.len(),
+            self.friction.len(),
+            started.elapsed().as_secs_f64()
+        ));
         Ok(loads)
     }
 }

@@ -21,7 +21,7 @@ fn set_up(rel: &str) -> Result<(), String> {
         threads: Some(1),
         shard: Shard::WHOLE,
         max_minutes: None,
-        progress: false,
+        progress: Default::default(),
     };
     plan(&scenario, &options)
         .map(|_| ())

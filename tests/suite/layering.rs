@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 /// Lowest first; a module uses only modules of layers below its own.
 const LAYERS: &[&[&str]] = &[
     // Free of railway terms, or a single kind of geometry.
-    &["stats", "profile", "track"],
+    &["progress", "stats", "profile", "track"],
     &["contact", "network"],
     &["fleet", "wear"],
     &["operation", "vehicle"],

@@ -29,7 +29,7 @@ fn options(threads: usize, shard: Shard) -> PlanOptions {
         threads: Some(threads),
         shard,
         max_minutes: None,
-        progress: false,
+        progress: Default::default(),
     }
 }
 

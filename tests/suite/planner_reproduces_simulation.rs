@@ -228,7 +228,7 @@ fn plan_one_sample(scenario: &Scenario) -> PlanResult {
         threads: Some(1),
         shard: Shard::WHOLE,
         max_minutes: None,
-        progress: false,
+        progress: Default::default(),
     };
     plan(scenario, &options).unwrap()
 }

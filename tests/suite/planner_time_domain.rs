@@ -286,7 +286,7 @@ fn time_domain_forecasts_do_not_depend_on_the_thread_count() {
             threads: Some(threads),
             shard: Shard::WHOLE,
             max_minutes: None,
-            progress: false,
+            progress: Default::default(),
         };
         plan(&s, &options).unwrap().records
     };

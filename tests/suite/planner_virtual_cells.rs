@@ -108,7 +108,7 @@ fn forecast(cells: CellSource) -> PlanResult {
         threads: Some(1),
         shard: Shard::WHOLE,
         max_minutes: None,
-        progress: false,
+        progress: Default::default(),
     };
     plan(&s, &options).unwrap()
 }

@@ -67,7 +67,7 @@ fn worn_area_and_radius_loss_never_fall_between_snapshots() {
         threads: None,
         shard: Shard::WHOLE,
         max_minutes: None,
-        progress: false,
+        progress: Default::default(),
     };
     let result = plan(&scenario, &options).unwrap();
     let (mut rail_pairs, mut wheel_pairs) = (0, 0);

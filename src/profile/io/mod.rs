@@ -12,6 +12,7 @@ mod miniprof;
 mod simpack;
 mod text;
 
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use super::clean::{clean_points, CleanError, CleaningReport, FileAxes, FileFrame, WheelOrigin};
@@ -106,6 +107,33 @@ pub fn read_profile(path: &Path, options: ReadOptions) -> Result<ReadProfile, Pr
         source,
     })?;
     read_profile_str(path, &content, format, ext_kind, options)
+}
+
+/// Profiles read once per file and kind: a run that names the same file for many wheels,
+/// rails or cells reads and cleans it once. A second request returns a copy of the first
+/// read (the same bits).
+#[derive(Debug, Default)]
+pub struct ProfileCache(HashMap<(PathBuf, ProfileKind), Profile>);
+
+impl ProfileCache {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The profile of `path` read as `kind` (the file's own errors on the first read).
+    pub fn get(&mut self, path: &Path, kind: ProfileKind) -> Result<Profile, ProfileFileError> {
+        let key = (path.to_path_buf(), kind);
+        if let Some(p) = self.0.get(&key) {
+            return Ok(p.clone());
+        }
+        let options = ReadOptions {
+            kind: Some(kind),
+            ..Default::default()
+        };
+        let p = read_profile(path, options)?.profile;
+        self.0.insert(key, p.clone());
+        Ok(p)
+    }
 }
 
 /// Reads profile text already in memory; `path` only names it in messages.

@@ -301,6 +301,6 @@ pub fn one_sample(seed: u64) -> railwear::planner::engine::PlanOptions {
         threads: Some(2),
         shard: railwear::planner::Shard::WHOLE,
         max_minutes: None,
-        progress: false,
+        progress: Default::default(),
     }
 }
