@@ -10,7 +10,12 @@
 //! [`planner`] the fleet forecast, [`validate`] the field validation against the seeds'
 //! measurements, [`report`] draws and writes results, [`cli`] maps the command line onto the
 //! library.
+//!
+//! Cargo features: `report` (tables with polars, plots with plotters) and `cli` (the
+//! binary; implies `report`) are on by default; without them the library is the physics
+//! and the planner alone.
 
+#[cfg(feature = "cli")]
 pub mod cli;
 pub mod contact;
 pub mod fleet;
@@ -19,6 +24,7 @@ pub mod operation;
 pub mod planner;
 pub mod profile;
 pub mod progress;
+#[cfg(feature = "report")]
 pub mod report;
 pub mod scenario;
 pub mod simulate;

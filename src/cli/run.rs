@@ -253,7 +253,8 @@ pub struct StudyArgs {
 /// of reaching a limit first, workshop load.
 pub fn study(a: &StudyArgs) -> Result<(), CliError> {
     use crate::planner::study::interval_figures;
-    use crate::report::tables::{write_tables, ColumnData, Table, TextFile};
+    use crate::report::study_report::{study_markdown, study_table, StudyHeader};
+    use crate::report::tables::{write_tables, TextFile};
     let scenario = Scenario::load(&a.scenario)?;
     for &km in &a.intervals_km {
         if !(km.is_finite() && km > 0.0) {
@@ -304,89 +305,15 @@ pub fn study(a: &StudyArgs) -> Result<(), CliError> {
         .zip(&intervals)
         .map(|(r, i)| interval_figures(r, *i, usable))
         .collect();
-    let label = |i: Option<f64>| i.map_or("limits only".to_string(), |m| format!("{:.0}", m / 1e3));
-    let table = Table::new("reprofiling_study")
-        .with(
-            "interval_km",
-            ColumnData::OptF64(
-                figures
-                    .iter()
-                    .map(|f| f.interval_m.map(|m| m / 1e3))
-                    .collect(),
-            ),
-        )
-        .with(
-            "samples",
-            ColumnData::U64(figures.iter().map(|f| f.samples as u64).collect()),
-        )
-        .with(
-            "wheel_life_km_mean",
-            ColumnData::F64(figures.iter().map(|f| f.wheel_life_m.mean / 1e3).collect()),
-        )
-        .with(
-            "wheel_life_km_p05",
-            ColumnData::F64(figures.iter().map(|f| f.wheel_life_m.p05 / 1e3).collect()),
-        )
-        .with(
-            "wheel_life_km_p95",
-            ColumnData::F64(figures.iter().map(|f| f.wheel_life_m.p95 / 1e3).collect()),
-        )
-        .with(
-            "turned_off_cm3_per_1000km",
-            ColumnData::F64(
-                figures
-                    .iter()
-                    .map(|f| f.volume_per_1000km_m3 * 1e6)
-                    .collect(),
-            ),
-        )
-        .with(
-            "p_limit_before_interval",
-            ColumnData::F64(figures.iter().map(|f| f.limit_before_interval).collect()),
-        )
-        .with(
-            "wheelsets_per_month_mean",
-            ColumnData::F64(figures.iter().map(|f| f.wheelsets_per_month.mean).collect()),
-        )
-        .with(
-            "wheelsets_per_month_p05",
-            ColumnData::F64(figures.iter().map(|f| f.wheelsets_per_month.p05).collect()),
-        )
-        .with(
-            "wheelsets_per_month_p95",
-            ColumnData::F64(figures.iter().map(|f| f.wheelsets_per_month.p95).collect()),
-        );
-    let mut text = format!(
-        "# Reprofiling study — {}\n\nScenario file: `{}`; {} samples, seed {}; horizon {} days.\n\
-         Wheel life = mean km between turnings × (D₀ − D_scrap) / mean cut.\n\n\
-         | interval km | wheel life km (p05–p95) | turned off cm³/1000 km | P(limit before interval) | wheelsets turned per month (p05–p95) |\n|---|---|---|---|---|\n",
-        scenario.name,
-        a.scenario.display(),
+    let header = StudyHeader {
+        scenario: &scenario.name,
+        scenario_file: &a.scenario,
         samples,
-        options.seed,
-        scenario.run.horizon_days
-    );
-    for f in &figures {
-        let life = if f.wheel_life_m.mean.is_finite() {
-            format!(
-                "{:.0} ({:.0}–{:.0})",
-                f.wheel_life_m.mean / 1e3,
-                f.wheel_life_m.p05 / 1e3,
-                f.wheel_life_m.p95 / 1e3
-            )
-        } else {
-            "– (no turning within the horizon)".to_string()
-        };
-        text.push_str(&format!(
-            "| {} | {life} | {:.1} | {:.2} | {:.1} ({:.1}–{:.1}) |\n",
-            label(f.interval_m),
-            f.volume_per_1000km_m3 * 1e6,
-            f.limit_before_interval,
-            f.wheelsets_per_month.mean,
-            f.wheelsets_per_month.p05,
-            f.wheelsets_per_month.p95
-        ));
-    }
+        seed: options.seed,
+        horizon_days: scenario.run.horizon_days,
+    };
+    let table = study_table(&figures);
+    let text = study_markdown(&header, &figures);
     write_tables(
         &out,
         &[table],

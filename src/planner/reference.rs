@@ -46,8 +46,7 @@ pub fn reference_wheel_states(
         for (set, (vehicle_type, traj)) in start_sets.iter().zip(trajectories).enumerate() {
             let mut traj = lock(traj)?;
             for &asked_m in distances_m {
-                traj.extend_to(asked_m);
-                if let Some(failure) = &traj.failure {
+                if let Some(failure) = traj.extend_to(asked_m).failure("wheel") {
                     return Err(PlannerError::Setup(format!("wheel trajectory: {failure}")));
                 }
                 let step = &traj.steps[nearest_step(&traj, asked_m)];
@@ -82,11 +81,11 @@ pub fn reference_wheel_path(
         let mut path = Vec::new();
         let mut k = 0;
         loop {
-            while traj.steps.len() <= k && traj.failure.is_none() && !traj.stationary {
+            while traj.steps.len() <= k && traj.stop().is_none() {
                 let next_m = traj.steps.last().map_or(0.0, |s| s.distance_m) + 1.0;
                 traj.extend_to(next_m);
             }
-            if let Some(failure) = &traj.failure {
+            if let Some(failure) = traj.stop().and_then(|e| e.failure("wheel")) {
                 return Err(PlannerError::Setup(format!("wheel trajectory: {failure}")));
             }
             let Some(step) = traj.steps.get(k) else {

@@ -261,6 +261,7 @@ fn run_vehicle(
         state.odometer_m += d;
         let measures: Vec<WheelState> = {
             let mut tr = traj.lock().map_err(|_| "a worker panicked".to_string())?;
+            tr.extend_to(kappa * state.since_m);
             (0..wheels)
                 .map(|w| tr.measures_at(w, kappa * state.since_m))
                 .collect::<Result<_, _>>()?
@@ -407,6 +408,7 @@ fn record_wheels(
 ) -> Result<(), String> {
     let mut tr = traj.lock().map_err(|_| "a worker panicked".to_string())?;
     let wheels = ctx.scenario.fleet.vehicles[v].wheels.len();
+    tr.extend_to(kappa * state.since_m);
     for w in 0..wheels {
         let (depth, m) = tr.at(w, kappa * state.since_m)?;
         let class = ctx_class(ctx, v, w);
@@ -452,6 +454,7 @@ fn run_rails(
             let (passages, tonnes) = daily[..upto]
                 .iter()
                 .fold((0.0, 0.0), |a, c| (a.0 + c.0, a.1 + c.1));
+            tr.extend_to(kappa * passages);
             let (depth, m) = tr.at(k, kappa * passages)?;
             out.rail_profiles.push(RailObservation {
                 rail,

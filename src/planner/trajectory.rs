@@ -170,6 +170,37 @@ pub const GEOMETRY_REFRESH_FRACTION: f64 = 1.0;
 /// Largest number of steps of one trajectory (a guard against a step strategy far too fine).
 pub const MAX_STEPS: usize = 5000;
 
+/// How an extension of a trajectory ended ([`WheelTrajectory::extend_to`],
+/// [`RailTrajectory::extend_to`]).
+#[derive(Debug, Clone, PartialEq)]
+pub enum TrajectoryEnd {
+    /// The state asked for is there.
+    Reached,
+    /// No cell wears any more: the last state holds for any distance.
+    Stationary,
+    /// More than [`MAX_STEPS`] steps: a step control that never lets the state move on.
+    StepCap,
+    /// A step could not be taken (its update or its loads failed).
+    Failed(TrajectoryError),
+}
+
+/// Why a trajectory step failed, as its stage said it.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{0}")]
+pub struct TrajectoryError(pub String);
+
+impl TrajectoryEnd {
+    /// Why the trajectory cannot give states beyond its last one, if it cannot (`kind`
+    /// names its steps, "wheel" or "rail"); `None` when reached or stationary.
+    pub fn failure(&self, kind: &str) -> Option<String> {
+        match self {
+            TrajectoryEnd::Reached | TrajectoryEnd::Stationary => None,
+            TrajectoryEnd::StepCap => Some(format!("more than {MAX_STEPS} {kind} steps")),
+            TrajectoryEnd::Failed(e) => Some(e.to_string()),
+        }
+    }
+}
+
 /// The wheels of one vehicle type under one friction state.
 #[derive(Debug)]
 pub struct WheelTrajectory<'a> {
@@ -183,10 +214,8 @@ pub struct WheelTrajectory<'a> {
     /// removed from the wheel since (sum of its steps' peak depths, m).
     geometry: Vec<Profile>,
     drift_m: Vec<f64>,
-    /// Set when the trajectory cannot go on (and from where).
-    pub failure: Option<String>,
-    /// The state no longer changes (no wear in any cell).
-    pub stationary: bool,
+    /// Why it cannot go on, once it cannot (`None`: it can be extended).
+    stop: Option<TrajectoryEnd>,
     pub evaluations: u64,
     /// What its cell solves did besides converging directly.
     tally: CellTally,
@@ -596,8 +625,7 @@ impl<'a> WheelTrajectory<'a> {
             steps: vec![first],
             geometry,
             drift_m,
-            failure: None,
-            stationary: false,
+            stop: None,
             evaluations: 0,
             tally: CellTally::default(),
             converged_on: vec![None; last_good.len()],
@@ -668,24 +696,27 @@ impl<'a> WheelTrajectory<'a> {
     }
 
     /// Extends the trajectory until it covers reference distance `target_m` (or fails).
-    pub fn extend_to(&mut self, target_m: f64) {
-        while self.failure.is_none()
-            && !self.stationary
-            && self.steps.last().expect("never empty").distance_m < target_m
-        {
+    pub fn extend_to(&mut self, target_m: f64) -> TrajectoryEnd {
+        while self.stop.is_none() && self.steps.last().expect("never empty").distance_m < target_m {
             if self.steps.len() > MAX_STEPS {
-                self.failure = Some(format!("more than {MAX_STEPS} wheel steps"));
+                self.stop = Some(TrajectoryEnd::StepCap);
                 break;
             }
             if let Err(e) = self.advance() {
-                self.failure = Some(e);
+                self.stop = Some(TrajectoryEnd::Failed(TrajectoryError(e)));
             }
         }
+        self.stop.clone().unwrap_or(TrajectoryEnd::Reached)
+    }
+
+    /// Why it cannot be extended, once it cannot.
+    pub fn stop(&self) -> Option<&TrajectoryEnd> {
+        self.stop.as_ref()
     }
 
     fn advance(&mut self) -> Result<(), String> {
         if self.cells.is_empty() {
-            self.stationary = true;
+            self.stop = Some(TrajectoryEnd::Stationary);
             return Ok(());
         }
         let start = self.steps.last().expect("never empty").profiles.clone();
@@ -696,13 +727,13 @@ impl<'a> WheelTrajectory<'a> {
         self.pressure_log.push(self.last_pressure);
         if loads.iter().all(|l| l.max_depth() <= 0.0) {
             // No wear anywhere: the state stays as it is for any distance.
-            self.stationary = true;
+            self.stop = Some(TrajectoryEnd::Stationary);
             return Ok(());
         }
         let Some((cap_m, sizing)) =
             next_step(&loads, &start, &self.settings, StepStrategy::wheel_step_m)?
         else {
-            self.stationary = true;
+            self.stop = Some(TrajectoryEnd::Stationary);
             return Ok(());
         };
         let (step_m, profiles, sizing) = match self.settings.step.wheel_error_m() {
@@ -898,7 +929,7 @@ impl<'a> WheelTrajectory<'a> {
 
     /// Depths and measures of wheel `w` at reference distance `x_m` (interpolated), or the
     /// failure that keeps the trajectory from reaching it.
-    pub fn at(&mut self, w: usize, x_m: f64) -> Result<(Vec<f64>, WheelState), String> {
+    pub fn at(&self, w: usize, x_m: f64) -> Result<(Vec<f64>, WheelState), String> {
         let m = self.measures_at(w, x_m)?;
         let (i, f) = self.locate(x_m)?;
         let a = &self.steps[i];
@@ -924,8 +955,7 @@ impl<'a> WheelTrajectory<'a> {
     }
 
     /// Measures only (no depth vector): the daily limit check.
-    pub fn measures_at(&mut self, w: usize, x_m: f64) -> Result<WheelState, String> {
-        self.extend_to(x_m);
+    pub fn measures_at(&self, w: usize, x_m: f64) -> Result<WheelState, String> {
         let (i, f) = self.locate(x_m)?;
         let a = self.steps[i].measures[w];
         Ok(match self.steps.get(i + 1) {
@@ -946,28 +976,31 @@ impl<'a> WheelTrajectory<'a> {
         locate(
             self.steps.iter().map(|s| s.distance_m),
             x_m,
-            &self.failure,
-            self.stationary,
+            self.stop.as_ref(),
+            "wheel",
         )
     }
 }
 
-/// Index of the step at or before `x` and the fraction towards the next one.
+/// Index of the step at or before `x` and the fraction towards the next one; beyond the
+/// last step, the last state if the trajectory is stationary, else why it stopped (`kind`:
+/// "wheel" or "rail" names its steps).
 fn locate(
     distances: impl Iterator<Item = f64> + Clone,
     x: f64,
-    failure: &Option<String>,
-    stationary: bool,
+    stop: Option<&TrajectoryEnd>,
+    kind: &str,
 ) -> Result<(usize, f64), String> {
     let d: Vec<f64> = distances.collect();
     let last = *d.last().expect("never empty");
     if x > last {
-        if stationary {
-            return Ok((d.len() - 1, 0.0));
-        }
-        return Err(failure
-            .clone()
-            .unwrap_or_else(|| "trajectory not extended".to_string()));
+        return match stop {
+            Some(TrajectoryEnd::Stationary) => Ok((d.len() - 1, 0.0)),
+            Some(end) => Err(end
+                .failure(kind)
+                .unwrap_or_else(|| "trajectory not extended".to_string())),
+            None => Err("trajectory not extended".to_string()),
+        };
     }
     let i = d.partition_point(|&v| v <= x).saturating_sub(1);
     if i + 1 >= d.len() {
@@ -1117,8 +1150,8 @@ pub struct RailTrajectory<'a> {
     gauge_m: f64,
     settings: StepSettings,
     pub steps: Vec<RailStep>,
-    pub failure: Option<String>,
-    pub stationary: bool,
+    /// Why it cannot go on, once it cannot (`None`: it can be extended).
+    stop: Option<TrajectoryEnd>,
     pub evaluations: u64,
     tally: CellTally,
     last_good: Vec<Option<CellLoads>>,
@@ -1169,8 +1202,7 @@ impl<'a> RailTrajectory<'a> {
             gauge_m,
             settings,
             steps: vec![first],
-            failure: None,
-            stationary: false,
+            stop: None,
             evaluations: 0,
             tally: CellTally::default(),
             last_good: Vec::new(),
@@ -1255,19 +1287,17 @@ impl<'a> RailTrajectory<'a> {
         Ok(total)
     }
 
-    pub fn extend_to(&mut self, target: f64) {
-        while self.failure.is_none()
-            && !self.stationary
-            && self.steps.last().expect("never empty").passages < target
-        {
+    pub fn extend_to(&mut self, target: f64) -> TrajectoryEnd {
+        while self.stop.is_none() && self.steps.last().expect("never empty").passages < target {
             if self.steps.len() > MAX_STEPS {
-                self.failure = Some(format!("more than {MAX_STEPS} rail steps"));
+                self.stop = Some(TrajectoryEnd::StepCap);
                 break;
             }
             if let Err(e) = self.advance() {
-                self.failure = Some(e);
+                self.stop = Some(TrajectoryEnd::Failed(TrajectoryError(e)));
             }
         }
+        self.stop.clone().unwrap_or(TrajectoryEnd::Reached)
     }
 
     fn advance(&mut self) -> Result<(), String> {
@@ -1276,7 +1306,7 @@ impl<'a> RailTrajectory<'a> {
         self.pressure_log.push(self.last_pressure);
         let Some(loads) = loads.filter(|l| l.iter().any(|r| r.max_depth() > 0.0)) else {
             // No traffic or no wear: the rails stay as they are.
-            self.stationary = true;
+            self.stop = Some(TrajectoryEnd::Stationary);
             return Ok(());
         };
         let Some((cap, _)) = next_step(
@@ -1286,7 +1316,7 @@ impl<'a> RailTrajectory<'a> {
             StepStrategy::rail_step_passages,
         )?
         else {
-            self.stationary = true;
+            self.stop = Some(TrajectoryEnd::Stationary);
             return Ok(());
         };
         let (step, profiles) = match self.settings.step.rail_error_m() {
@@ -1410,13 +1440,12 @@ impl<'a> RailTrajectory<'a> {
     }
 
     /// Depths and measures of rail `k` (0 left, 1 right of travel) at reference passages.
-    pub fn at(&mut self, k: usize, passages: f64) -> Result<(Vec<f64>, RailState), String> {
-        self.extend_to(passages);
+    pub fn at(&self, k: usize, passages: f64) -> Result<(Vec<f64>, RailState), String> {
         let (i, f) = locate(
             self.steps.iter().map(|s| s.passages),
             passages,
-            &self.failure,
-            self.stationary,
+            self.stop.as_ref(),
+            "rail",
         )?;
         let a = &self.steps[i];
         let Some(b) = self.steps.get(i + 1) else {
