@@ -30,6 +30,7 @@ pub mod scenario;
 pub mod simulate;
 pub mod stats;
 pub mod track;
+pub mod units;
 pub mod validate;
 pub mod vehicle;
 pub mod wear;

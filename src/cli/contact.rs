@@ -442,7 +442,8 @@ fn scan_side(
         NormalArg::Auto => match hertz_load_sharing(contact.side(side), load, material) {
             Err(ContactError::NonHertzian { .. }) => {
                 eprintln!(
-                    "note: y = {:.4} mm, {side} wheel: conformal contact, no Hertzian solution; used Kik–Piotrowski",
+                    "note: y = {:.4} mm, {side} wheel: conformal contact, no Hertzian solution; \
+                        used Kik–Piotrowski",
                     contact.shift / MM
                 );
                 normal_contact(
@@ -734,7 +735,8 @@ fn traction_map(
     }
     Ok(PatchMap {
         title: format!(
-            "left wheel at y = {:.2} mm: a = {:.2} mm, b = {:.2} mm, N = {:.0} N, ξ = {}, η = {}, φ = {} 1/m",
+            "left wheel at y = {:.2} mm: a = {:.2} mm, b = {:.2} mm, N = {:.0} N, ξ = {}, η = {}, \
+                φ = {} 1/m",
             a.patch_y_mm,
             hertz.a / MM,
             hertz.b / MM,

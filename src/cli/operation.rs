@@ -112,7 +112,8 @@ fn run_sample(args: SampleArgs) -> Result<(), CliError> {
         .map(|r| scenario.network.section(r.section as usize).length_m() / 1000.0)
         .sum();
     println!(
-        "{}: case ({}) {}; {} vehicles, {} days, seed {}, sample {}: {} section runs, {:.0} vehicle-km",
+        "{}: case ({}) {}; {} vehicles, {} days, seed {}, sample {}: {} section runs, {:.0} \
+            vehicle-km",
         scenario.name,
         scenario.case.letter(),
         scenario.case.description(),
@@ -198,7 +199,8 @@ fn wear_check(
     let check = WearCheck::new(scenario, vt, passes)?;
     let bar = indicatif::ProgressBar::new(check.solves() as u64);
     if let Ok(style) = indicatif::ProgressStyle::with_template(
-        "{spinner} wear check: steady curving {pos}/{len} [{elapsed_precise} elapsed, ETA {eta}] {wide_bar}",
+        "{spinner} wear check: steady curving {pos}/{len} [{elapsed_precise} elapsed, ETA {eta}] \
+            {wide_bar}",
     ) {
         bar.set_style(style);
     }

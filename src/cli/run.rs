@@ -104,7 +104,8 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
     }
     if a.step_check && (a.shard.is_some() || a.max_minutes.is_some()) {
         return Err(anyhow!(
-            "--step-check compares two whole runs: it cannot be combined with --shard or --max-minutes"
+            "--step-check compares two whole runs: it cannot be combined with --shard or \
+                --max-minutes"
         )
         .into());
     }
@@ -130,7 +131,8 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
     }
     let done = out.commit()?;
     eprintln!(
-        "wrote {} ({} samples run, {} failed, {} not run; {:.1} s, wear-load cache hit rate {:.1} %)",
+        "wrote {} ({} samples run, {} failed, {} not run; {:.1} s, wear-load cache hit rate {:.1} \
+            %)",
         done.display(),
         result.records.len(),
         failed(&result),

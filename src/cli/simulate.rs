@@ -1,7 +1,7 @@
 //! `railwear simulate CASE.toml`: the deterministic single-section wear simulation, written
-//! to an output folder: profile snapshots and measures per step (Parquet and CSV), plots of the profiles
-//! over the steps, of Sd, Sh and qR against km (wheel) and of the rail wear against MGT, and a
-//! summary of the run.
+//! to an output folder: profile snapshots and measures per step (Parquet and CSV), plots of the
+//! profiles over the steps, of Sd, Sh and qR against km (wheel) and of the rail wear against MGT,
+//! and a summary of the run.
 
 use std::fmt::Write as _;
 use std::path::PathBuf;

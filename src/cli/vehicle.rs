@@ -141,7 +141,8 @@ pub fn vehicle_path(name: &str) -> Result<PathBuf, CliError> {
         }
     }
     Err(CliError::User(anyhow!(
-        "--vehicle {name:?}: no such file, and no bundled vehicle of that name (manchester, sirio, a32)"
+        "--vehicle {name:?}: no such file, and no bundled vehicle of that name (manchester, sirio, \
+            a32)"
     )))
 }
 

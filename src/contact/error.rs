@@ -85,7 +85,10 @@ pub enum ContactError {
          {shift_mm:.3} mm"
     )]
     RollNotFound { shift_mm: f64, max_roll_rad: f64 },
-    #[error("the rail profile has no point {depth_mm} mm below its top, so the gauge point is undefined")]
+    #[error(
+        "the rail profile has no point {depth_mm} mm below its top, so the gauge point is \
+        undefined"
+    )]
     NoGaugePoint { depth_mm: f64 },
     #[error(
         "lateral shift {shift_mm:.4} mm is outside the contact table's range \

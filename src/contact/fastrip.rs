@@ -29,10 +29,10 @@
 //! (step 5) and slip (step 6) tractions are integrated exactly along x over each cell, so the
 //! strip forces do not depend on the grid (the adhesion solution has Carter's 1/sqrt
 //! singularity at the trailing edge, which point values would miss by ~sqrt(dx/a)); one factor
-//! over all strips makes the grid normal force exactly N, so full sliding gives exactly μN. Per-element slip is not part of
-//! the published method: here it is s = w' + L·Δq/Δx (the FASTSIM kinematic relation applied to
-//! FaStrip's tractions — rigid slip plus the elastic term, seed 001 eq. 2-6) in the slip zone,
-//! zero in adhesion; the power density is max(0, −q·s)·V.
+//! over all strips makes the grid normal force exactly N, so full sliding gives exactly μN.
+//! Per-element slip is not part of the published method: here it is s = w' + L·Δq/Δx (the FASTSIM
+//! kinematic relation applied to FaStrip's tractions — rigid slip plus the elastic term, seed 001
+//! eq. 2-6) in the slip zone, zero in adhesion; the power density is max(0, −q·s)·V.
 //!
 //! Signs and grid: [`crate::contact::tangential`], [`crate::contact::local`]. Checked with φ → 0
 //! against Carter's strip solution and with small spin against Kalker's linear −G c³ C23 φ.

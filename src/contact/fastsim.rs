@@ -305,7 +305,8 @@ impl StripMarch {
         let inv_dx = if dx > 0.0 { 1.0 / dx } else { 0.0 };
         (
             Self {
-                // Rate of change of the adhesion traction per unit length towards the trailing edge.
+                // Rate of change of the adhesion traction per unit length towards the trailing
+                // edge.
                 rate_x: cr.longitudinal / flex.l1 - cr.spin * y / flex.l3,
                 rate_y_const: cr.lateral / flex.l2,
                 spin_rate: cr.spin / flex.l3,

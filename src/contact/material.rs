@@ -9,9 +9,9 @@ use serde::{Deserialize, Serialize};
 use super::error::{in_range, positive, ContactError};
 
 /// Combined shear modulus of wheel and rail steel (Pa). 82 GPa is the value of the Manchester
-/// contact benchmark and CONTACT's Carter example (REFERENCE §1.1, §3.6).
+/// contact benchmark and CONTACT's Carter example (REFERENCE §1.1, Part 2 §3.6).
 pub const STEEL_SHEAR_MODULUS_PA: f64 = 82.0e9;
-/// Poisson ratio of wheel and rail steel (−), REFERENCE §1.1 / §3.6 (Manchester benchmark).
+/// Poisson ratio of wheel and rail steel (−), REFERENCE §1.1 / Part 2 §3.6 (Manchester benchmark).
 pub const STEEL_POISSON: f64 = 0.28;
 
 /// Elastic constants of two identical bodies in contact.

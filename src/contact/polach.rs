@@ -1,13 +1,13 @@
 //! Polach's method for creep forces (Polach, VSD 33 suppl. (1999) 728–739; Wear 258 (2005)
 //! 992–1000): a fast global model for the vehicle dynamics.
 //!
-//! Formulas (REFERENCE §3.3 and §5.1; parts UNCONFIRMED there are marked):
+//! Formulas (REFERENCE §3.3 and Part 2 §5.1; parts UNCONFIRMED there are marked):
 //!
 //! * s_yC = s_y + ψa if |s_y + ψa| > |s_y|, else s_y; s_C = sqrt(s_x² + s_yC²). (The
-//!   condition is open in REFERENCE §5.1; the rule used here is the commonly quoted one and the
-//!   only one of the two with a non-degenerate pure-spin limit: the other makes s_C = 0 under
+//!   condition is open in REFERENCE Part 2 §5.1; the rule used here is the commonly quoted one and
+//!   the only one of the two with a non-degenerate pure-spin limit: the other makes s_C = 0 under
 //!   pure spin.)
-//! * Friction μ = μ0[(1 − A)e^{−B w} + A], w = V·s_C (optional; REFERENCE §5.1, confirmed in
+//! * Friction μ = μ0[(1 − A)e^{−B w} + A], w = V·s_C (optional; REFERENCE Part 2 §5.1, confirmed in
 //!   form by CONTACT's user guide).
 //! * ε = π G a b c_jj s_C/(4 Q μ), c_jj = sqrt((C11 s_x/s)² + (C22 s_y/s)²), s = |(s_x, s_y)|.
 //! * F = (2Qμ/π)[k_A ε/(1 + (k_A ε)²) + arctan(k_S ε)]; F_x = F s_x/s_C, F_y = F s_y/s_C
@@ -41,7 +41,7 @@ use super::she::global_result;
 pub struct FrictionDecay {
     /// A = μ∞/μ0 (−), 0 < A ≤ 1.
     pub ratio_at_infinite_slip: f64,
-    /// B (s/m) — Polach's unit; CONTACT's B is in s/mm (REFERENCE §5.1).
+    /// B (s/m) — Polach's unit; CONTACT's B is in s/mm (REFERENCE Part 2 §5.1).
     pub decay_s_per_m: f64,
 }
 
@@ -76,7 +76,7 @@ impl Default for PolachParams {
 
 impl PolachParams {
     /// Polach 2005 "dry" set: k_A 1.00, k_S 0.40, A 0.40, B 0.60 s/m (μ0 = 0.55);
-    /// UNCONFIRMED as a table of the paper, REFERENCE §5.1.
+    /// UNCONFIRMED as a table of the paper, REFERENCE Part 2 §5.1.
     pub fn polach_2005_dry() -> Self {
         Self {
             k_adhesion: 1.0,
@@ -89,7 +89,7 @@ impl PolachParams {
     }
 
     /// Polach 2005 "wet" set: k_A 0.30, k_S 0.10, A 0.40, B 0.20 s/m (μ0 = 0.30);
-    /// UNCONFIRMED as a table of the paper, REFERENCE §5.1.
+    /// UNCONFIRMED as a table of the paper, REFERENCE Part 2 §5.1.
     pub fn polach_2005_wet() -> Self {
         Self {
             k_adhesion: 0.3,

@@ -2,7 +2,7 @@
 //!
 //! * Linear (REFERENCE §1.1): F_x = −G ab C11 ξ, F_y = −G ab (C22 η + sqrt(ab) C23 φ); not
 //!   bounded by friction. M_z is not modelled (C33 unconfirmed, REFERENCE §1.3).
-//! * SHE (Shen, Hedrick & Elkins, Proc. 8th IAVSD Symposium 1983; REFERENCE §3.4, §5.2, the
+//! * SHE (Shen, Hedrick & Elkins, Proc. 8th IAVSD Symposium 1983; REFERENCE §3.4, Part 2 §5.2, the
 //!   standard textbook form — its formula is UNCONFIRMED in a public source): with
 //!   F_lin = |(F_x, F_y)_lin| and u = F_lin/(μN), F = μN(u − u²/3 + u³/27) for u ≤ 3, else μN;
 //!   both components are scaled by F/F_lin. The polynomial equals 1 − (1 − u/3)³, Vermeulen &

@@ -12,11 +12,11 @@
 //!   field by field when both nodes have the same number of points on that wheel and each pair
 //!   lies within [`JUMP_DISTANCE_M`] on the wheel; otherwise (a contact jump between the nodes)
 //!   the nearer node's points are returned unchanged, so a jump moves by at most half a step.
-//! * **Conicity** (harmonic linearisation, the describing function of Δr; REFERENCE §4.3):
+//! * **Conicity** (harmonic linearisation, the describing function of Δr; REFERENCE Part 2 §4.3):
 //!   tan γe(ŷ) = (1/(2πŷ))∫₀^{2π} Δr(ŷ sin θ) sin θ dθ, which gives γ exactly for a cone
 //!   (Δr = 2 tan γ · y). Evaluated by a 720-point midpoint rule in θ on the table's Δr.
-//!   REFERENCE §4.3 shows it agrees with the Annex-B integration to ~0.001 on benchmark data;
-//!   [`ContactTable::equivalent_conicity_annex_b`] computes the Annex-B value too.
+//!   REFERENCE Part 2 §4.3 shows it agrees with the Annex-B integration to ~0.001 on benchmark
+//!   data; [`ContactTable::equivalent_conicity_annex_b`] computes the Annex-B value too.
 //!
 //! Sign: Δr = r_left − r_right, positive for a shift to the left (y > 0) on coned wheels.
 
@@ -326,10 +326,10 @@ impl ContactTable {
     }
 
     /// Equivalent conicity at amplitude ŷ by EN 15302 Annex B — integration of the nonlinear
-    /// kinematic equation (REFERENCE §4.2): from dy/dx = ψ and dψ/dx = −Δr/(e·r0), the energy
-    /// integral ψ² = (2/(e·r0))∫_y^ŷ Δr dy′, the wavelength λ = 2∫_{−ŷ}^{ŷ} dy/ψ and
-    /// tan γe = 2π²·e·r0/λ² (Klingel). The result does not depend on e·r0 (REFERENCE §4.2), so
-    /// e·r0 = 1 m² is used. The substitution y = ŷ sin t removes the turning-point
+    /// kinematic equation (REFERENCE Part 2 §4.2): from dy/dx = ψ and dψ/dx = −Δr/(e·r0), the
+    /// energy integral ψ² = (2/(e·r0))∫_y^ŷ Δr dy′, the wavelength λ = 2∫_{−ŷ}^{ŷ} dy/ψ and
+    /// tan γe = 2π²·e·r0/λ² (Klingel). The result does not depend on e·r0 (REFERENCE Part 2 §4.2),
+    /// so e·r0 = 1 m² is used. The substitution y = ŷ sin t removes the turning-point
     /// singularity; a 720-point midpoint rule in t follows. The turning point −ŷ is taken as
     /// the amplitude's mirror, i.e. Δr is assumed odd (symmetric profiles); for asymmetric
     /// pairs this is an approximation.

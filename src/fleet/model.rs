@@ -15,9 +15,8 @@ use super::spec::{
 };
 use crate::profile::io::{read_profile, ReadOptions};
 use crate::profile::{ProfileKind, MM};
+use crate::units::TONNE_KG as TONNE;
 
-/// Tonnes → kg.
-const TONNE: f64 = 1000.0;
 /// Plausible wheel diameters, mm: from 300 mm (small low-floor tram wheels) to 1250 mm
 /// (above the largest locomotive wheels in service, about 1250 mm).
 const DIAMETER_RANGE_MM: (f64, f64) = (300.0, 1250.0);
@@ -542,7 +541,11 @@ fn vehicle(v: &VehicleSpec, key: &str, base: &Path, names: &Names) -> Result<Veh
             (None, None) => {
                 return Err(FleetError::invalid(
                     key,
-                    format!("wheel on axle {axle} side {} has no profile: give wheel_class or list it in wheels", side.name()),
+                    format!(
+                        "wheel on axle {axle} side {} has no profile: give wheel_class or list \
+                        it in wheels",
+                        side.name()
+                    ),
                 ))
             }
         };

@@ -17,7 +17,8 @@
 //!
 //! [operation.transition]           # rows of P over the line routes; p_ij in [0, 1]
 //! out = { back = 1.0 }
-//! back = { out = 0.9, short = { p = 0.1, sojourn = { distribution = "deterministic", value_min = 20.0 } } }
+//! back = { out = 0.9, short = { p = 0.1, sojourn = { distribution = "deterministic", value_min =
+//! 20.0 } } }
 //!
 //! [operation.service]              # optional daily pattern (else vehicles run all day)
 //! vehicles_in_service = [0, 0, 0, 0, 0, 6, 12, …]   # 24 values, hour of day 0–23

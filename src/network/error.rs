@@ -41,7 +41,10 @@ pub enum NetworkError {
         id: String,
         known: String,
     },
-    #[error("{key}: the section starts and ends at node \"{node}\" (a self-loop); split it with a junction node")]
+    #[error(
+        "{key}: the section starts and ends at node \"{node}\" (a self-loop); split it with a \
+        junction node"
+    )]
     SelfLoop { key: String, node: String },
     #[error("{key}: give exactly one of `geometry` and `geometry_file` (found {found})")]
     GeometrySource { key: String, found: usize },
@@ -82,9 +85,15 @@ pub enum NetworkError {
     WheelProfileOnRail { key: String, file: String },
     #[error("{key}: lubricator_distance_m is given but lubrication is not \"deliberate\"")]
     LubricatorWithoutLubrication { key: String },
-    #[error("{key}: lubrication = \"deliberate\" needs lubricator_distance_m (distance from the lubricator to the section start, m)")]
+    #[error(
+        "{key}: lubrication = \"deliberate\" needs lubricator_distance_m (distance from the \
+        lubricator to the section start, m)"
+    )]
     LubricatorDistanceMissing { key: String },
-    #[error("{key}: give at most one of `irregularity`, `irregularity_spec` and `irregularity_file` (found {found})")]
+    #[error(
+        "{key}: give at most one of `irregularity`, `irregularity_spec` and \
+        `irregularity_file` (found {found})"
+    )]
     IrregularitySource { key: String, found: usize },
     #[error("{key} = \"{name}\": {source}")]
     Irregularity {
@@ -116,13 +125,19 @@ pub enum RouteError {
     TooShort { key: String },
     #[error("{key} = \"{id}\": unknown node")]
     UnknownNode { key: String, id: String },
-    #[error("{key}: no section joins \"{from}\" and \"{to}\" (a route through a missing section, or parts of the network that are not connected)")]
+    #[error(
+        "{key}: no section joins \"{from}\" and \"{to}\" (a route through a missing section, \
+        or parts of the network that are not connected)"
+    )]
     NoSection {
         key: String,
         from: String,
         to: String,
     },
-    #[error("{key}: {count} sections join \"{from}\" and \"{to}\" ({ids}); a route must be unambiguous: add a junction node to one of them")]
+    #[error(
+        "{key}: {count} sections join \"{from}\" and \"{to}\" ({ids}); a route must be \
+        unambiguous: add a junction node to one of them"
+    )]
     Ambiguous {
         key: String,
         from: String,

@@ -630,7 +630,9 @@ fn resolve_rail(
                     key: format!("{key}.lubricator_distance_m"),
                     value: d,
                     unit: "m",
-                    reason: "the lubricator must stand before the section or inside it (a distance above minus the section length)",
+                    reason:
+                        "the lubricator must stand before the section or inside it (a distance \
+                        above minus the section length)",
                 });
             }
             Lubrication::Deliberate {

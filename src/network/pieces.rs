@@ -96,7 +96,9 @@ mod tests {
     #[test]
     fn transition_pieces_keep_length_and_mean_curvature() {
         let section = Section::from_toml_str(
-            "[[element]]\nkind = \"straight\"\nlength_m = 10.0\n[[element]]\nkind = \"transition\"\nlength_m = 40.5\n[[element]]\nkind = \"arc\"\nlength_m = 20.0\nradius_m = -100.0\ncant_mm = 60.0\n",
+            "[[element]]\nkind = \"straight\"\nlength_m = 10.0\n[[element]]\nkind = \
+                \"transition\"\nlength_m = 40.5\n[[element]]\nkind = \"arc\"\nlength_m = \
+                    20.0\nradius_m = -100.0\ncant_mm = 60.0\n",
         )
         .unwrap();
         let pieces = section_pieces(&section);

@@ -8,9 +8,7 @@ use rand_distr::{Distribution, Exp, Gamma, LogNormal, Weibull};
 use super::error::OperationError;
 use crate::fleet::operation_spec::SojournSpec;
 use crate::stats::{draw_empirical, empirical};
-
-/// Seconds per minute.
-const MINUTE: f64 = 60.0;
+use crate::units::MINUTE_S as MINUTE;
 
 /// A checked sojourn distribution, seconds.
 #[derive(Debug, Clone, PartialEq)]

@@ -26,7 +26,10 @@ pub enum OperationError {
     Route(#[from] RouteError),
     #[error("{key}: the row of P sums to {sum:.10}, not 1 (within 1e-9)")]
     RowSum { key: String, sum: f64 },
-    #[error("{key}: route \"{to}\" starts at \"{to_start}\" but route \"{from}\" ends at \"{from_end}\": the network parts they need are not connected by this transition")]
+    #[error(
+        "{key}: route \"{to}\" starts at \"{to_start}\" but route \"{from}\" ends at \
+        \"{from_end}\": the network parts they need are not connected by this transition"
+    )]
     Disconnected {
         key: String,
         from: String,
@@ -34,9 +37,15 @@ pub enum OperationError {
         to: String,
         to_start: String,
     },
-    #[error("the transition matrix has no unique stationary distribution (it is reducible or periodic in a way that leaves πP = π singular)")]
+    #[error(
+        "the transition matrix has no unique stationary distribution (it is reducible or \
+        periodic in a way that leaves πP = π singular)"
+    )]
     NoStationary,
-    #[error("vehicle {vehicle}: no pull-in route was reached within {steps} routes after its service ended (day {day})")]
+    #[error(
+        "vehicle {vehicle}: no pull-in route was reached within {steps} routes after its \
+        service ended (day {day})"
+    )]
     NoPullIn {
         vehicle: String,
         steps: usize,

@@ -23,8 +23,7 @@ use crate::fleet::operation_spec::{OperationSpec, ServiceSpec, TransitionSpec};
 use crate::network::{Network, Traversal};
 
 /// Seconds per hour and per day.
-pub const HOUR_S: f64 = 3600.0;
-pub const DAY_S: f64 = 86_400.0;
+pub use crate::units::{DAY_S, HOUR_S};
 
 /// A route: a node path run as a sequence of section traversals.
 #[derive(Debug, Clone)]
@@ -129,10 +128,15 @@ impl OperationModel {
             for (to_id, entry) in row {
                 let key = format!("{KEY}.transition.{from_id}.{to_id}");
                 let to_route = lookup(&key, to_id)?;
-                let j = *state_of.get(&to_route).ok_or_else(|| OperationError::Invalid {
-                    key: key.clone(),
-                    message: format!("route \"{to_id}\" has no row in [{KEY}.transition]; every state the chain can reach needs one"),
-                })?;
+                let j = *state_of
+                    .get(&to_route)
+                    .ok_or_else(|| OperationError::Invalid {
+                        key: key.clone(),
+                        message: format!(
+                            "route \"{to_id}\" has no row in [{KEY}.transition]; every \
+                        state the chain can reach needs one"
+                        ),
+                    })?;
                 let (value, sojourn) = match entry {
                     TransitionSpec::Probability(v) => (*v, None),
                     TransitionSpec::WithSojourn { p, sojourn } => (
@@ -407,10 +411,15 @@ fn state_distribution(
     for (id, &v) in table {
         let entry_key = format!("{key}.{id}");
         let route = lookup(&entry_key, id)?;
-        let s = *state_of.get(&route).ok_or_else(|| OperationError::Invalid {
-            key: entry_key.clone(),
-            message: format!("route \"{id}\" is not a state of the chain (it has no row in [{KEY}.transition])"),
-        })?;
+        let s = *state_of
+            .get(&route)
+            .ok_or_else(|| OperationError::Invalid {
+                key: entry_key.clone(),
+                message: format!(
+                    "route \"{id}\" is not a state of the chain (it has no row in \
+                [{KEY}.transition])"
+                ),
+            })?;
         if !(0.0..=1.0).contains(&v) {
             return Err(OperationError::Value {
                 key: entry_key,
@@ -466,7 +475,10 @@ fn resolve_service(
     if state_routes.contains(&pull_out) {
         return Err(OperationError::Invalid {
             key: format!("{key}.pull_out"),
-            message: "the pull-out route is a depot move, not a state of the chain: remove its row from the transition matrix".into(),
+            message:
+                "the pull-out route is a depot move, not a state of the chain: remove its row \
+                from the transition matrix"
+                    .into(),
         });
     }
     let entry = distribution(&format!("{key}.entry"), &s.entry)?;
@@ -492,7 +504,8 @@ fn resolve_service(
             return Err(OperationError::Invalid {
                 key: ikey,
                 message: format!(
-                    "pull-in route \"{id}\" ends at \"{}\", not at the depot \"{}\" where the pull-out starts",
+                    "pull-in route \"{id}\" ends at \"{}\", not at the depot \"{}\" where the \
+                        pull-out starts",
                     network.node(routes[r].end).id,
                     network.node(depot).id
                 ),

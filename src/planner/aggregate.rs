@@ -494,29 +494,49 @@ fn wheel_measure_spreads(
     layout: &PlanLayout,
     done: &[(u32, &SampleOutput)],
 ) -> Vec<Vec<WheelMeasureSpread>> {
-    let nt = layout.snapshot_days.len();
-    // [class][snapshot][measure] values in fold order: sd, sh, qr, radius loss, diameter.
-    let mut values: Vec<Vec<[Vec<f64>; 5]>> =
-        vec![vec![Default::default(); nt]; layout.wheel_classes.len()];
-    for (_, out) in done {
-        for m in &out.wheel_measures {
-            let v = &mut values[m.class][m.snapshot];
+    let rows = done.iter().flat_map(|(_, out)| {
+        out.wheel_measures.iter().map(|m| {
             let row = [m.sd_m, m.sh_m, m.qr_m, m.radius_loss_m, m.diameter_m];
-            v.iter_mut().zip(row).for_each(|(list, x)| list.push(x));
-        }
+            (m.class, m.snapshot, row)
+        })
+    });
+    spreads_by(layout.wheel_classes.len(), layout.snapshot_days.len(), rows)
+        .into_iter()
+        .map(|per_t| {
+            per_t
+                .into_iter()
+                .map(|[sd, sh, qr, radius_loss, diameter]| WheelMeasureSpread {
+                    sd,
+                    sh,
+                    qr,
+                    radius_loss,
+                    diameter,
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// The spread of each of `N` measures per (item, snapshot) over the rows (item, snapshot,
+/// values) in their order: the values of one (item, snapshot) are collected in row order,
+/// then summarised ([`Spread::of`]).
+fn spreads_by<const N: usize>(
+    items: usize,
+    snapshots: usize,
+    rows: impl Iterator<Item = (usize, usize, [f64; N])>,
+) -> Vec<Vec<[Spread; N]>> {
+    let mut values: Vec<Vec<[Vec<f64>; N]>> =
+        vec![vec![std::array::from_fn(|_| Vec::new()); snapshots]; items];
+    for (item, snapshot, row) in rows {
+        let v = &mut values[item][snapshot];
+        v.iter_mut().zip(row).for_each(|(list, x)| list.push(x));
     }
     values
         .iter()
         .map(|per_t| {
             per_t
                 .iter()
-                .map(|v| WheelMeasureSpread {
-                    sd: Spread::of(&v[0]),
-                    sh: Spread::of(&v[1]),
-                    qr: Spread::of(&v[2]),
-                    radius_loss: Spread::of(&v[3]),
-                    diameter: Spread::of(&v[4]),
-                })
+                .map(|v| std::array::from_fn(|k| Spread::of(&v[k])))
                 .collect()
         })
         .collect()
@@ -526,32 +546,27 @@ fn rail_measure_spreads(
     layout: &PlanLayout,
     done: &[(u32, &SampleOutput)],
 ) -> Vec<Vec<RailMeasureSpread>> {
-    let nt = layout.snapshot_days.len();
-    // [rail][snapshot][measure]: vertical, side, 45°, worn area.
-    let mut values: Vec<Vec<[Vec<f64>; 4]>> =
-        vec![vec![Default::default(); nt]; layout.rails.len()];
-    for (_, out) in done {
-        for m in &out.rail_measures {
-            let v = &mut values[m.rail][m.snapshot];
+    let rows = done.iter().flat_map(|(_, out)| {
+        out.rail_measures.iter().map(|m| {
             let row = [
                 m.vertical_wear_m,
                 m.side_wear_m,
                 m.wear_45_m,
                 m.worn_area_m2,
             ];
-            v.iter_mut().zip(row).for_each(|(list, x)| list.push(x));
-        }
-    }
-    values
-        .iter()
+            (m.rail, m.snapshot, row)
+        })
+    });
+    spreads_by(layout.rails.len(), layout.snapshot_days.len(), rows)
+        .into_iter()
         .map(|per_t| {
             per_t
-                .iter()
-                .map(|v| RailMeasureSpread {
-                    vertical: Spread::of(&v[0]),
-                    side: Spread::of(&v[1]),
-                    wear_45: Spread::of(&v[2]),
-                    worn_area: Spread::of(&v[3]),
+                .into_iter()
+                .map(|[vertical, side, wear_45, worn_area]| RailMeasureSpread {
+                    vertical,
+                    side,
+                    wear_45,
+                    worn_area,
                 })
                 .collect()
         })

@@ -293,6 +293,30 @@ pub fn wear_lubrication(lubrication: &crate::network::Lubrication) -> Lubricatio
     }
 }
 
+/// Where a section rail's states come from: the trajectory of its rail curve, and which of
+/// the curve's two rails it is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RailCurveSide {
+    pub curve: usize,
+    /// 0: the rail left of travel, 1: right.
+    pub travel_side: usize,
+}
+
+/// A section rail's track: the section's index and the track's index into `[single,
+/// forward, reverse]` (the passage accounting's order).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SectionTrack {
+    pub section: usize,
+    pub track: usize,
+}
+
+impl SectionTrack {
+    /// Index of the track in the accounting's per-track lists (three per section).
+    pub fn index(&self) -> usize {
+        self.section * 3 + self.track
+    }
+}
+
 /// The representative curve of one track of a section.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RailCell {

@@ -69,9 +69,15 @@ pub struct PlanOptions {
 pub enum PlannerError {
     #[error("{}", input_text(.file, .message))]
     Input { file: PathBuf, message: String },
-    #[error("the scenario has no vehicles simulated wheel by wheel (fleet.vehicle_series): nothing to forecast")]
+    #[error(
+        "the scenario has no vehicles simulated wheel by wheel (fleet.vehicle_series): nothing \
+        to forecast"
+    )]
     NoVehicles,
-    #[error("vehicle type {vehicle_type}: its model {model} has {model_axles} wheelsets, the fleet says {fleet_axles} axles")]
+    #[error(
+        "vehicle type {vehicle_type}: its model {model} has {model_axles} wheelsets, the fleet \
+        says {fleet_axles} axles"
+    )]
     AxleMismatch {
         vehicle_type: String,
         model: PathBuf,

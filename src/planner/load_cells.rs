@@ -20,6 +20,7 @@ use crate::network::{Direction, FrictionClass, RailSide, TrackUse};
 use crate::operation::{LeadingEnd, VehicleHistory};
 use crate::planner::cells::{
     rail_cells, travel_friction_classes, travel_lubrication, travel_rails, wheel_cells, RailCell,
+    RailCurveSide, SectionTrack,
 };
 use crate::planner::engine::PlannerError;
 use crate::planner::record::{ProfileGrid, RailInfo};
@@ -91,10 +92,10 @@ struct RailCurveKey {
 pub(super) struct RailLayout {
     pub specs: Vec<RailSpec>,
     pub rails: Vec<RailInfo>,
-    /// Per section rail: (rail curve, index among the rails left/right of travel).
-    pub rail_of: Vec<(usize, usize)>,
-    /// Per section rail: (section, track index).
-    pub rail_track: Vec<(usize, usize)>,
+    /// Per section rail: its rail curve and side of travel.
+    pub rail_of: Vec<RailCurveSide>,
+    /// Per section rail: its section and track.
+    pub rail_track: Vec<SectionTrack>,
 }
 
 /// The wheel sets the rails see: the start sets (same indices), then each other traffic's
@@ -289,8 +290,14 @@ impl RailLayout {
                 min_radius_m: cell.radius_m.map(f64::abs),
                 grid: self.specs[spec_index].grids[travel_index].clone(),
             });
-            self.rail_of.push((spec_index, travel_index));
-            self.rail_track.push((cell.section, cell.track.index()));
+            self.rail_of.push(RailCurveSide {
+                curve: spec_index,
+                travel_side: travel_index,
+            });
+            self.rail_track.push(SectionTrack {
+                section: cell.section,
+                track: cell.track.index(),
+            });
         }
     }
 }

@@ -6,11 +6,11 @@
 //! the samples are expected to ask of it — the largest wear-coefficient factor κ of the
 //! samples in its load state times the distance (wheels: the most-run vehicle of its
 //! start set; rails: the busiest track it represents) of the reference operation sample
-//! ([`crate::planner::cells::REFERENCE_SAMPLE`], the one the load cells come from) — by a fixed number of workers taking the
-//! costliest trajectories first (wheels, then rails by their passages). A wheel trajectory
-//! stops earlier, one day's running (× κ) after the first state in which a wheel breaches a
-//! reprofiling limit: the vehicle is turned that evening and starts again from the initial
-//! state.
+//! ([`crate::planner::cells::REFERENCE_SAMPLE`], the one the load cells come from) — by a fixed
+//! number of workers taking the costliest trajectories first (wheels, then rails by their
+//! passages). A wheel trajectory stops earlier, one day's running (× κ) after the first state in
+//! which a wheel breaches a reprofiling limit: the vehicle is turned that evening and starts again
+//! from the initial state.
 //!
 //! Results do not depend on it: a trajectory's steps are the same however far and in whatever
 //! order it is extended; a sample that needs more than the estimate extends it further.
@@ -132,9 +132,9 @@ fn jobs<'t, 'a, 'p>(
         }
     }
     let mut passages = vec![0.0_f64; t.rails.len()];
-    for (&(traj, _), &(section, track)) in t.rail_of.iter().zip(&t.rail_track) {
-        let total: f64 = traffic.track[section * 3 + track].iter().map(|d| d.0).sum();
-        passages[traj] = passages[traj].max(total);
+    for (rail, track) in t.rail_of.iter().zip(&t.rail_track) {
+        let total: f64 = traffic.track[track.index()].iter().map(|d| d.0).sum();
+        passages[rail.curve] = passages[rail.curve].max(total);
     }
     let mut rails: Vec<(f64, Job)> = Vec::new();
     for (per_state, &p) in t.rails.iter().zip(&passages) {

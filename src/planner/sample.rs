@@ -23,6 +23,7 @@ use rand_distr::{Distribution, LogNormal};
 
 use crate::fleet::{Fleet, TurningOutcome};
 use crate::operation::SampleSettings;
+use crate::planner::cells::{RailCurveSide, SectionTrack};
 use crate::planner::record::{
     RailMeasureRow, RailObservation, SampleFailure, SampleOutcome, SampleOutput, SampleRecord,
     SampledInputs, TimeToLimitRow, TurningRow, WheelMeasureRow, WheelObservation,
@@ -43,10 +44,10 @@ pub struct Trajectories<'a> {
     pub vehicle_set: Vec<usize>,
     /// [rail trajectory][load state].
     pub rails: Vec<Vec<Mutex<RailTrajectory<'a>>>>,
-    /// Per layout rail: (rail trajectory, index 0/1 of the rail left/right of travel).
-    pub rail_of: Vec<(usize, usize)>,
-    /// Per layout rail: (section, track index into `[single, forward, reverse]`).
-    pub rail_track: Vec<(usize, usize)>,
+    /// Per layout rail: its rail trajectory and side of travel.
+    pub rail_of: Vec<RailCurveSide>,
+    /// Per layout rail: its section and track.
+    pub rail_track: Vec<SectionTrack>,
     /// Per vehicle: initial measures of each wheel (for the turning cut).
     pub initial_sd_m: Vec<Vec<f64>>,
     /// Per vehicle: lateral extent of each wheel profile, m (volume of a cut).
@@ -65,7 +66,20 @@ pub struct SampleContext<'a> {
     pub policy: &'a crate::fleet::ReprofilingPolicy,
 }
 
-struct Failure(&'static str, String);
+/// Why a sample stopped: the stage (operation, wheel wear, rail wear) and its reason.
+struct Failure {
+    stage: &'static str,
+    reason: String,
+}
+
+impl Failure {
+    fn at(stage: &'static str, reason: impl Into<String>) -> Self {
+        Failure {
+            stage,
+            reason: reason.into(),
+        }
+    }
+}
 
 /// Draws the friction state: index into the collective.
 pub fn draw_friction(seed: u64, sample: u32, states: &[(f64, f64)]) -> usize {
@@ -92,7 +106,8 @@ pub fn draw_realisation(seed: u64, sample: u32, loads: &LoadModel) -> Option<u32
     }
 }
 
-/// The load state of a sample: index into [`crate::scenario::planner_settings::PlannerSettings::load_states`].
+/// The load state of a sample: index into
+/// [`crate::scenario::planner_settings::PlannerSettings::load_states`].
 pub fn draw_load_state(s: &crate::scenario::Scenario, sample: u32) -> usize {
     let friction = draw_friction(s.run.seed, sample, &s.planner.friction);
     let realisation = draw_realisation(s.run.seed, sample, &s.planner.loads);
@@ -125,7 +140,7 @@ pub fn run_sample(ctx: &SampleContext, sample: u32) -> SampleRecord {
     };
     let outcome = match evaluate(ctx, sample, load_state, wear_factor, &mut inputs) {
         Ok(out) => SampleOutcome::Done(out),
-        Err(Failure(stage, reason)) => SampleOutcome::Failed(SampleFailure {
+        Err(Failure { stage, reason }) => SampleOutcome::Failed(SampleFailure {
             stage: stage.into(),
             reason,
         }),
@@ -207,7 +222,7 @@ fn evaluate(
     };
     let operation = s
         .sample_operation(settings)
-        .map_err(|e| Failure("operation", e.to_string()))?;
+        .map_err(|e| Failure::at("operation", e.to_string()))?;
     let days = s.run.horizon_days as usize;
     let traffic = daily_traffic(s, &operation.histories, days);
     let total: f64 = traffic.vehicle_m.iter().flatten().sum();
@@ -215,10 +230,10 @@ fn evaluate(
     let mut out = SampleOutput::default();
     for v in 0..s.fleet.vehicles.len() {
         run_vehicle(ctx, v, load_state, kappa, &traffic.vehicle_m[v], &mut out)
-            .map_err(|r| Failure("wheel wear", r))?;
+            .map_err(|r| Failure::at("wheel wear", r))?;
     }
     run_rails(ctx, load_state, kappa, &traffic.track, &mut out)
-        .map_err(|r| Failure("rail wear", r))?;
+        .map_err(|r| Failure::at("rail wear", r))?;
     Ok(out)
 }
 
@@ -443,9 +458,11 @@ fn run_rails(
 ) -> Result<(), String> {
     let t = ctx.trajectories;
     for rail in 0..ctx.rails_total {
-        let (traj, k) = t.rail_of[rail];
-        let (section, use_index) = t.rail_track[rail];
-        let daily = &track[section * 3 + use_index];
+        let RailCurveSide {
+            curve: traj,
+            travel_side: k,
+        } = t.rail_of[rail];
+        let daily = &track[t.rail_track[rail].index()];
         let mut tr = t.rails[traj][load_state]
             .lock()
             .map_err(|_| "a worker panicked".to_string())?;

@@ -216,16 +216,7 @@ pub struct WheelTrajectory<'a> {
     drift_m: Vec<f64>,
     /// Why it cannot go on, once it cannot (`None`: it can be extended).
     stop: Option<TrajectoryEnd>,
-    pub evaluations: u64,
-    /// What its cell solves did besides converging directly.
-    tally: CellTally,
-    last_good: Vec<Option<CellLoads>>,
-    converged_on: Vec<Option<ConvergedOn>>,
-    /// The diagnostics of the last `loads_at`, and of each step's start loads.
-    last_pressure: PressureDiagnostics,
-    pressure_log: Vec<PressureDiagnostics>,
-    scratch: UpdateScratch,
-    stepping: Stepping,
+    memory: SolveMemory,
     /// `RAILWEAR_TRACE`: per cell of the last evaluation, its radius, its share-weighted
     /// wheel wear (sum of depths per metre) and its equilibrium positions.
     traced_cells: Vec<TracedCell>,
@@ -387,6 +378,96 @@ struct CellTally {
     /// Profile continuations tried (each leaves contact tables of intermediate profiles in
     /// the core's cache, which the wheel trajectory then drops).
     continuations_tried: u64,
+}
+
+/// The stepping wheel and rail trajectories share: states are added one step at a time
+/// until the last one reaches a target position (distance run, axle passages) or the
+/// trajectory stops; the stop is kept, so a later extension returns it at once.
+trait Stepwise {
+    /// The position of the last state.
+    fn reached(&self) -> f64;
+    fn step_count(&self) -> usize;
+    fn stop_slot(&mut self) -> &mut Option<TrajectoryEnd>;
+    /// One more state (or the stop set to [`TrajectoryEnd::Stationary`]).
+    fn step_once(&mut self) -> Result<(), String>;
+
+    fn extend_until(&mut self, target: f64) -> TrajectoryEnd {
+        while self.stop_slot().is_none() && self.reached() < target {
+            if self.step_count() > MAX_STEPS {
+                *self.stop_slot() = Some(TrajectoryEnd::StepCap);
+                break;
+            }
+            if let Err(e) = self.step_once() {
+                *self.stop_slot() = Some(TrajectoryEnd::Failed(TrajectoryError(e)));
+            }
+        }
+        self.stop_slot().clone().unwrap_or(TrajectoryEnd::Reached)
+    }
+}
+
+/// Both trajectories keep their states in `steps` (positions in the field given) and their
+/// stop in `stop`, and add a state with `advance`.
+macro_rules! stepwise_over {
+    ($trajectory:ident, $position:ident) => {
+        impl Stepwise for $trajectory<'_> {
+            fn reached(&self) -> f64 {
+                self.steps.last().expect("never empty").$position
+            }
+            fn step_count(&self) -> usize {
+                self.steps.len()
+            }
+            fn stop_slot(&mut self) -> &mut Option<TrajectoryEnd> {
+                &mut self.stop
+            }
+            fn step_once(&mut self) -> Result<(), String> {
+                self.advance()
+            }
+        }
+    };
+}
+
+stepwise_over!(WheelTrajectory, distance_m);
+stepwise_over!(RailTrajectory, passages);
+
+/// What a trajectory, wheel or rail, keeps of its cells' solves from state to state: each
+/// cell's last good loads and the geometry it converged on, the tally of what the solves
+/// did, the pressure diagnostics of the last evaluation and of each step's start loads, the
+/// update's buffers and the step control's state.
+#[derive(Debug, Default)]
+struct SolveMemory {
+    evaluations: u64,
+    tally: CellTally,
+    last_good: Vec<Option<CellLoads>>,
+    converged_on: Vec<Option<ConvergedOn>>,
+    last_pressure: PressureDiagnostics,
+    pressure_log: Vec<PressureDiagnostics>,
+    scratch: UpdateScratch,
+    stepping: Stepping,
+}
+
+impl SolveMemory {
+    /// A memory with a slot for each of `cells` cells (more are added as they appear).
+    fn with_cells(cells: usize) -> Self {
+        SolveMemory {
+            last_good: vec![None; cells],
+            converged_on: vec![None; cells],
+            ..Default::default()
+        }
+    }
+
+    /// The trajectory's solve counts, with its cores' worst residual and stages.
+    fn counts(&self, worst_residual: f64, converged: ConvergedByStage) -> SolveCounts {
+        SolveCounts {
+            evaluations: self.evaluations,
+            reused: self.tally.reused,
+            dropped: self.tally.dropped,
+            continued: self.tally.continued,
+            worst_residual,
+            converged,
+            steps: self.stepping.counts,
+            seizure: SeizureWatch::of_steps(&self.pressure_log),
+        }
+    }
 }
 
 /// Sub-step counts of the profile continuation, tried in turn: the equilibrium followed
@@ -607,7 +688,7 @@ impl<'a> WheelTrajectory<'a> {
             .map(|p| wheel_state(p, p))
             .collect::<Result<Vec<_>, _>>()?;
         let depths = grids.iter().map(|g| vec![0.0; g.len()]).collect();
-        let last_good = vec![None; cells.len()];
+        let cells_count = cells.len();
         let geometry = initial.clone();
         let drift_m = vec![0.0; initial.len()];
         let first = WheelStep {
@@ -626,14 +707,7 @@ impl<'a> WheelTrajectory<'a> {
             geometry,
             drift_m,
             stop: None,
-            evaluations: 0,
-            tally: CellTally::default(),
-            converged_on: vec![None; last_good.len()],
-            last_pressure: PressureDiagnostics::default(),
-            pressure_log: Vec::new(),
-            last_good,
-            scratch: UpdateScratch::default(),
-            stepping: Stepping::default(),
+            memory: SolveMemory::with_cells(cells_count),
             traced_cells: Vec::new(),
             trace: Trace::from_env(),
         })
@@ -642,10 +716,10 @@ impl<'a> WheelTrajectory<'a> {
     /// Share-weighted wheel loads of the vehicle on `wheels`.
     fn loads_at(&mut self, wheels: &[Profile]) -> Result<Vec<WearLoad>, String> {
         let mut total: Option<Vec<WearLoad>> = None;
-        let continuations_before = self.tally.continuations_tried;
-        self.last_pressure = PressureDiagnostics::default();
+        let continuations_before = self.memory.tally.continuations_tried;
+        self.memory.last_pressure = PressureDiagnostics::default();
         for (c, cell) in self.cells.iter().enumerate() {
-            self.evaluations += 1;
+            self.memory.evaluations += 1;
             let loads = cell_loads(
                 &mut self.core,
                 WheelProfiles {
@@ -655,11 +729,11 @@ impl<'a> WheelTrajectory<'a> {
                 &cell.rails,
                 &cell.case,
                 CellMemory {
-                    last_good: &mut self.last_good[c],
-                    converged_on: &mut self.converged_on[c],
+                    last_good: &mut self.memory.last_good[c],
+                    converged_on: &mut self.memory.converged_on[c],
                     neighbour: None,
                 },
-                &mut self.tally,
+                &mut self.memory.tally,
             )?;
             if self.trace.steps {
                 self.traced_cells.truncate(c);
@@ -669,7 +743,9 @@ impl<'a> WheelTrajectory<'a> {
                     positions: loads.warm.as_ref().map(|w| w.positions.clone()),
                 });
             }
-            self.last_pressure.add_scaled(&loads.pressure, cell.share);
+            self.memory
+                .last_pressure
+                .add_scaled(&loads.pressure, cell.share);
             let loads = loads.wheels;
             match &mut total {
                 None => {
@@ -683,7 +759,7 @@ impl<'a> WheelTrajectory<'a> {
                     .for_each(|(a, b)| a.add_scaled(b, cell.share)),
             }
         }
-        if self.tally.continuations_tried != continuations_before {
+        if self.memory.tally.continuations_tried != continuations_before {
             // Drop the intermediate profiles' tables of the continuations.
             let ids: Vec<ProfileId> = self.geometry.iter().map(ProfileId::of).collect();
             self.core.retain_tables(&ids);
@@ -697,16 +773,7 @@ impl<'a> WheelTrajectory<'a> {
 
     /// Extends the trajectory until it covers reference distance `target_m` (or fails).
     pub fn extend_to(&mut self, target_m: f64) -> TrajectoryEnd {
-        while self.stop.is_none() && self.steps.last().expect("never empty").distance_m < target_m {
-            if self.steps.len() > MAX_STEPS {
-                self.stop = Some(TrajectoryEnd::StepCap);
-                break;
-            }
-            if let Err(e) = self.advance() {
-                self.stop = Some(TrajectoryEnd::Failed(TrajectoryError(e)));
-            }
-        }
-        self.stop.clone().unwrap_or(TrajectoryEnd::Reached)
+        Stepwise::extend_until(self, target_m)
     }
 
     /// Why it cannot be extended, once it cannot.
@@ -724,7 +791,7 @@ impl<'a> WheelTrajectory<'a> {
             self.use_geometry(&start);
         }
         let loads = self.loads_at(&start)?;
-        self.pressure_log.push(self.last_pressure);
+        self.memory.pressure_log.push(self.memory.last_pressure);
         if loads.iter().all(|l| l.max_depth() <= 0.0) {
             // No wear anywhere: the state stays as it is for any distance.
             self.stop = Some(TrajectoryEnd::Stationary);
@@ -739,7 +806,7 @@ impl<'a> WheelTrajectory<'a> {
         let (step_m, profiles, sizing) = match self.settings.step.wheel_error_m() {
             None => {
                 let (step_m, profiles) = self.update_wheels(&start, &loads, cap_m)?;
-                self.stepping.taken(0.0, false);
+                self.memory.stepping.taken(0.0, false);
                 (step_m, profiles, sizing)
             }
             Some(tolerance_m) => self.controlled_step(&start, &loads, cap_m, tolerance_m)?,
@@ -766,8 +833,8 @@ impl<'a> WheelTrajectory<'a> {
                 self.steps.len(),
                 next.distance_m / 1e3,
                 self.cells.len(),
-                self.evaluations,
-                self.tally.reused,
+                self.memory.evaluations,
+                self.memory.tally.reused,
                 next.measures
                     .iter()
                     .map(|m| m.sd_m)
@@ -800,7 +867,7 @@ impl<'a> WheelTrajectory<'a> {
             step_m,
             &self.settings.smoothing,
             self.settings.wheel_nodes,
-            &mut self.scratch,
+            &mut self.memory.scratch,
         )
         .map_err(|(w, e)| format!("wheel {} update at {:.0} km: {e}", w + 1, at_m / 1e3))
     }
@@ -820,7 +887,7 @@ impl<'a> WheelTrajectory<'a> {
         cap_m: f64,
         tolerance_m: f64,
     ) -> Result<(f64, Vec<Profile>, Vec<WearLoad>), String> {
-        let mut step_m = self.stepping.first_try(cap_m);
+        let mut step_m = self.memory.stepping.first_try(cap_m);
         let mut rejections = 0;
         loop {
             let (half_m, mid) = self.update_wheels(start, loads, 0.5 * step_m)?;
@@ -840,6 +907,7 @@ impl<'a> WheelTrajectory<'a> {
             }
             self.traced_cells = start_cells;
             match self
+                .memory
                 .stepping
                 .judge(taken_m, error_m, tolerance_m, &mut rejections)
             {
@@ -942,16 +1010,8 @@ impl<'a> WheelTrajectory<'a> {
 
     /// What its steady-curving solves did.
     pub fn counts(&self) -> SolveCounts {
-        SolveCounts {
-            evaluations: self.evaluations,
-            reused: self.tally.reused,
-            dropped: self.tally.dropped,
-            continued: self.tally.continued,
-            worst_residual: self.core.worst_residual(),
-            converged: self.core.converged(),
-            steps: self.stepping.counts,
-            seizure: SeizureWatch::of_steps(&self.pressure_log),
-        }
+        self.memory
+            .counts(self.core.worst_residual(), self.core.converged())
     }
 
     /// Measures only (no depth vector): the daily limit check.
@@ -1152,15 +1212,7 @@ pub struct RailTrajectory<'a> {
     pub steps: Vec<RailStep>,
     /// Why it cannot go on, once it cannot (`None`: it can be extended).
     stop: Option<TrajectoryEnd>,
-    pub evaluations: u64,
-    tally: CellTally,
-    last_good: Vec<Option<CellLoads>>,
-    converged_on: Vec<Option<ConvergedOn>>,
-    /// The diagnostics of the last `loads_at`, and of each step's start loads.
-    last_pressure: PressureDiagnostics,
-    pressure_log: Vec<PressureDiagnostics>,
-    scratch: UpdateScratch,
-    stepping: Stepping,
+    memory: SolveMemory,
 }
 
 fn rail_state(profile: &Profile, initial: &Profile) -> Result<RailState, String> {
@@ -1203,14 +1255,7 @@ impl<'a> RailTrajectory<'a> {
             settings,
             steps: vec![first],
             stop: None,
-            evaluations: 0,
-            tally: CellTally::default(),
-            last_good: Vec::new(),
-            converged_on: Vec::new(),
-            last_pressure: PressureDiagnostics::default(),
-            pressure_log: Vec::new(),
-            scratch: UpdateScratch::default(),
-            stepping: Stepping::default(),
+            memory: SolveMemory::with_cells(0),
         })
     }
 
@@ -1228,7 +1273,7 @@ impl<'a> RailTrajectory<'a> {
         };
         let mut total: Option<[WearLoad; 2]> = None;
         let mut slot = 0;
-        self.last_pressure = PressureDiagnostics::default();
+        self.memory.last_pressure = PressureDiagnostics::default();
         for t in &mut self.traffic {
             let RailTraffic {
                 core,
@@ -1241,12 +1286,12 @@ impl<'a> RailTrajectory<'a> {
                 // equilibrium until it has one of its own.
                 let mut neighbour: Option<CellLoads> = None;
                 for state in wheel_states.iter() {
-                    self.evaluations += 1;
-                    if self.last_good.len() <= slot {
-                        self.last_good.push(None);
-                        self.converged_on.push(None);
+                    self.memory.evaluations += 1;
+                    if self.memory.last_good.len() <= slot {
+                        self.memory.last_good.push(None);
+                        self.memory.converged_on.push(None);
                     }
-                    if self.last_good[slot].is_none() && neighbour.is_some() {
+                    if self.memory.last_good[slot].is_none() && neighbour.is_some() {
                         neighbour = approach(core, state, &rails, case, neighbour);
                     }
                     let wheels = &state.profiles;
@@ -1259,17 +1304,17 @@ impl<'a> RailTrajectory<'a> {
                         &rails,
                         case,
                         CellMemory {
-                            last_good: &mut self.last_good[slot],
-                            converged_on: &mut self.converged_on[slot],
+                            last_good: &mut self.memory.last_good[slot],
+                            converged_on: &mut self.memory.converged_on[slot],
                             neighbour: neighbour.as_ref(),
                         },
-                        &mut self.tally,
+                        &mut self.memory.tally,
                     )?;
                     slot += 1;
                     neighbour = Some(loads.clone());
                     // Seed 003: w = Σ_j w_j p_j over the wheel states, then over the traffic.
                     let k = share * state.share * *axle_share;
-                    self.last_pressure.add_scaled(&loads.pressure, k);
+                    self.memory.last_pressure.add_scaled(&loads.pressure, k);
                     match &mut total {
                         None => {
                             let mut r = loads.rails;
@@ -1288,22 +1333,13 @@ impl<'a> RailTrajectory<'a> {
     }
 
     pub fn extend_to(&mut self, target: f64) -> TrajectoryEnd {
-        while self.stop.is_none() && self.steps.last().expect("never empty").passages < target {
-            if self.steps.len() > MAX_STEPS {
-                self.stop = Some(TrajectoryEnd::StepCap);
-                break;
-            }
-            if let Err(e) = self.advance() {
-                self.stop = Some(TrajectoryEnd::Failed(TrajectoryError(e)));
-            }
-        }
-        self.stop.clone().unwrap_or(TrajectoryEnd::Reached)
+        Stepwise::extend_until(self, target)
     }
 
     fn advance(&mut self) -> Result<(), String> {
         let start = self.steps.last().expect("never empty").profiles.clone();
         let loads = self.loads_at(&start)?;
-        self.pressure_log.push(self.last_pressure);
+        self.memory.pressure_log.push(self.memory.last_pressure);
         let Some(loads) = loads.filter(|l| l.iter().any(|r| r.max_depth() > 0.0)) else {
             // No traffic or no wear: the rails stay as they are.
             self.stop = Some(TrajectoryEnd::Stationary);
@@ -1322,7 +1358,7 @@ impl<'a> RailTrajectory<'a> {
         let (step, profiles) = match self.settings.step.rail_error_m() {
             None => {
                 let taken = self.update_rails(&start, &loads, cap)?;
-                self.stepping.taken(0.0, false);
+                self.memory.stepping.taken(0.0, false);
                 taken
             }
             Some(tolerance_m) => self.controlled_step(&start, &loads, cap, tolerance_m)?,
@@ -1375,7 +1411,7 @@ impl<'a> RailTrajectory<'a> {
             step,
             &self.settings.smoothing,
             self.settings.rail_nodes,
-            &mut self.scratch,
+            &mut self.memory.scratch,
         )
         .map_err(|(_, e)| format!("rail update at {at:.0} axle passages: {e}"))
     }
@@ -1391,7 +1427,7 @@ impl<'a> RailTrajectory<'a> {
         cap: f64,
         tolerance_m: f64,
     ) -> Result<(f64, Vec<Profile>), String> {
-        let mut step = self.stepping.first_try(cap);
+        let mut step = self.memory.stepping.first_try(cap);
         let mut rejections = 0;
         loop {
             let (half, mid) = self.update_rails(start, loads, 0.5 * step)?;
@@ -1407,6 +1443,7 @@ impl<'a> RailTrajectory<'a> {
             let (_, euler) = self.update_rails(start, loads, taken)?;
             let error_m = state_error_m(start, &euler, &next)?;
             match self
+                .memory
                 .stepping
                 .judge(taken, error_m, tolerance_m, &mut rejections)
             {
@@ -1418,25 +1455,18 @@ impl<'a> RailTrajectory<'a> {
 
     /// What its steady-curving solves did.
     pub fn counts(&self) -> SolveCounts {
-        SolveCounts {
-            evaluations: self.evaluations,
-            reused: self.tally.reused,
-            dropped: self.tally.dropped,
-            continued: self.tally.continued,
-            worst_residual: self
-                .traffic
-                .iter()
-                .map(|t| t.core.worst_residual())
-                .fold(0.0, f64::max),
-            converged: self
-                .traffic
-                .iter()
-                .fold(ConvergedByStage::default(), |a, t| {
-                    a.merged(&t.core.converged())
-                }),
-            steps: self.stepping.counts,
-            seizure: SeizureWatch::of_steps(&self.pressure_log),
-        }
+        let worst_residual = self
+            .traffic
+            .iter()
+            .map(|t| t.core.worst_residual())
+            .fold(0.0, f64::max);
+        let converged = self
+            .traffic
+            .iter()
+            .fold(ConvergedByStage::default(), |a, t| {
+                a.merged(&t.core.converged())
+            });
+        self.memory.counts(worst_residual, converged)
     }
 
     /// Depths and measures of rail `k` (0 left, 1 right of travel) at reference passages.

@@ -86,7 +86,10 @@ const MM_PER_M: f64 = 1e3;
 /// Input that cannot give a wear check.
 #[derive(Debug, thiserror::Error)]
 pub enum WearCheckError {
-    #[error("{fleet}: the fleet has no vehicles simulated wheel by wheel (vehicle_series or vehicle): the wear check needs a vehicle's initial wheels")]
+    #[error(
+        "{fleet}: the fleet has no vehicles simulated wheel by wheel (vehicle_series or \
+        vehicle): the wear check needs a vehicle's initial wheels"
+    )]
     NoVehicles { fleet: PathBuf },
     #[error("{fleet}: vehicle_type[{index}].model (vehicle type {vehicle_type}): {source}")]
     Model {
@@ -95,7 +98,10 @@ pub enum WearCheckError {
         vehicle_type: String,
         source: Box<VehicleError>,
     },
-    #[error("{fleet}: vehicle_type[{index}].axles = {fleet_axles} (vehicle type {vehicle_type}): its model {model} has {model_axles} wheelsets")]
+    #[error(
+        "{fleet}: vehicle_type[{index}].axles = {fleet_axles} (vehicle type {vehicle_type}): \
+        its model {model} has {model_axles} wheelsets"
+    )]
     AxleMismatch {
         fleet: PathBuf,
         index: usize,

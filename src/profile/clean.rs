@@ -282,12 +282,21 @@ fn fix_vertical(
         }
         None => {
             let what = match kind {
-                ProfileKind::Wheel => "a wheel's flange tip must be an interior extreme that stands out from the tread further than anything on the other side",
-                ProfileKind::Rail => "a rail's crown (its highest point) must lie inside the profile and its lowest point at an end",
+                ProfileKind::Wheel => {
+                    "a wheel's flange tip must be an interior extreme that \
+                    stands out from the tread further than anything on the other side"
+                }
+                ProfileKind::Rail => {
+                    "a rail's crown (its highest point) must lie inside the \
+                    profile and its lowest point at an end"
+                }
             };
             Err(CleanError::Orientation {
                 point: if at_end(hi) { lo } else { hi },
-                reason: format!("lowest point is point {lo}, highest point {hi} of {n}; {what}, with z either up or down"),
+                reason: format!(
+                    "lowest point is point {lo}, highest point {hi} of {n}; {what}, \
+                    with z either up or down"
+                ),
             })
         }
     }

@@ -12,7 +12,8 @@ pub enum GeometryError {
     NonFinite { index: usize, y: f64, z: f64 },
     #[error("points {index} and {next} coincide; drop duplicates first")]
     Coincident { index: usize, next: usize },
-    #[error("the profile crosses itself: segment {first} (points {first}–{}) intersects segment {second} (points {second}–{})", first + 1, second + 1)]
+    #[error("the profile crosses itself: segment {first} (points {first}–{}) intersects segment \
+        {second} (points {second}–{})", first + 1, second + 1)]
     SelfIntersection { first: usize, second: usize },
     #[error(
         "wear depth at point {index} is negative ({depth_mm:.6} mm); wear only removes material"
@@ -22,7 +23,10 @@ pub enum GeometryError {
     NonFiniteDepth { index: usize },
     #[error("wear depth has {got} values but the profile has {expected} points")]
     DepthLength { got: usize, expected: usize },
-    #[error("removing the wear folds the profile at point {index}: the depth there ({depth_mm:.4} mm) exceeds what the local curvature allows; use smaller steps or more smoothing")]
+    #[error(
+        "removing the wear folds the profile at point {index}: the depth there ({depth_mm:.4} \
+        mm) exceeds what the local curvature allows; use smaller steps or more smoothing"
+    )]
     Fold { index: usize, depth_mm: f64 },
     #[error("{what} must be positive, got {value}")]
     NonPositive { what: &'static str, value: f64 },
@@ -66,6 +70,9 @@ pub enum ProfileFileError {
         line: usize,
         source: GeometryError,
     },
-    #[error("{path}: unknown profile format (extension {extension:?}); expected .csv, .txt, .dat, .prw, .prr, .whl or .ban")]
+    #[error(
+        "{path}: unknown profile format (extension {extension:?}); expected .csv, .txt, .dat, \
+        .prw, .prr, .whl or .ban"
+    )]
     UnknownFormat { path: PathBuf, extension: String },
 }

@@ -41,5 +41,5 @@ pub use clean::CleaningReport;
 pub use curve::{Profile, ProfileKind};
 pub use error::{GeometryError, MeasureError, ProfileFileError};
 
-/// Millimetres per metre: files and reports speak mm, the library m.
-pub const MM: f64 = 1e-3;
+/// Metres per millimetre: files and reports speak mm, the library m.
+pub use crate::units::MM;

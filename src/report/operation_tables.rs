@@ -377,7 +377,8 @@ pub fn virtual_track_outputs(title: &str, vt: &VirtualTrack) -> (Table, TextFile
         ));
     }
     md.push_str(&format!(
-        "| KS distance, curvature distribution | | | {:.4} |\n| KS distance, cant-deficiency distribution | | | {:.4} |\n",
+        "| KS distance, curvature distribution | | | {:.4} |\n| KS distance, cant-deficiency \
+            distribution | | | {:.4} |\n",
         vt.ks_curvature, vt.ks_cant_deficiency
     ));
     (

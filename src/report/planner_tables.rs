@@ -11,16 +11,28 @@
 //!
 //! | table | columns |
 //! |---|---|
-//! | `wheel_manifold` | `class` (label), `time_days`, `s_mm` arc length on the nominal profile, `y_mm`, `z_nominal_mm` nominal point, `mean_depth_mm`, `var_depth_mm2`, `p05_depth_mm`, `p50_depth_mm`, `p95_depth_mm` (depth along the inward normal, + = material removed), `mean_y_mm`, `mean_z_mm` (the worn point at the mean depth), `var_z_mm2` (variance of the worn point's z = var_depth · inward_z²), `count` (wheel profiles pooled: all vehicles, all samples) |
-//! | `rail_manifold` | `rail` (label), `section`, `track`, `side`, then as `wheel_manifold` from `time_days` on |
-//! | `wheel_measures` | `sample`, `vehicle` (id), `class` (label), `axle`, `side`, `time_days`, `km` (odometer), `km_since_turning`, `sd_mm`, `sh_mm`, `qr_mm`, `diameter_mm`, `radius_loss_mm` — one row per wheel and snapshot |
-//! | `rail_measures` | `sample`, `rail`, `section`, `track`, `side`, `time_days`, `mgt` (since the start), `axle_passages`, `vertical_wear_mm`, `side_wear_mm`, `wear_45_mm`, `worn_area_mm2` |
-//! | `measure_bands` | `class`, `time_days`, `measure` (`sd_mm`, `sh_mm`, `qr_mm`, `radius_loss_mm`), `mean`, `sd`, `p05`, `p50`, `p95` (in the measure's unit), `count` |
-//! | `time_to_limit` | `sample`, `vehicle`, `class`, `days` (null when censored), `km` (to the limit, or to the horizon when censored), `limit` (null when censored), `censored` |
-//! | `workshop_load` | `month` (1-based, 30.4375-day months from day 0), `start_day`, `mean_wheelsets`, `p05_wheelsets`, `p50_wheelsets`, `p95_wheelsets` (wheelsets turned in the month, across samples), `mean_vehicle_visits`, `mean_volume_removed_cm3` |
-//! | `turnings` | `sample`, `vehicle`, `day`, `km`, `wheelsets`, `diameter_loss_mm`, `diameter_after_mm`, `volume_removed_cm3`, `reason`, `scrapped` |
-//! | `failures` | `sample`, `stage`, `reason` — written even when empty |
-//! | `samples` | `sample`, `friction_state`, `friction`, `wear_factor`, `irregularity_realisation` (null for quasi-static loads), `mean_daily_km`, `outcome` (`done` / `failed`) |
+//! | `wheel_manifold` | `class` (label), `time_days`, `s_mm` arc length on the nominal profile,
+//! `y_mm`, `z_nominal_mm` nominal point, `mean_depth_mm`, `var_depth_mm2`, `p05_depth_mm`,
+//! `p50_depth_mm`, `p95_depth_mm` (depth along the inward normal, + = material removed),
+//! `mean_y_mm`, `mean_z_mm` (the worn point at the mean depth), `var_z_mm2` (variance of the worn
+//! point's z = var_depth · inward_z²), `count` (wheel profiles pooled: all vehicles, all samples) |
+//! | `rail_manifold` | `rail` (label), `section`, `track`, `side`, then as `wheel_manifold` from
+//! `time_days` on | | `wheel_measures` | `sample`, `vehicle` (id), `class` (label), `axle`, `side`,
+//! `time_days`, `km` (odometer), `km_since_turning`, `sd_mm`, `sh_mm`, `qr_mm`, `diameter_mm`,
+//! `radius_loss_mm` — one row per wheel and snapshot | | `rail_measures` | `sample`, `rail`,
+//! `section`, `track`, `side`, `time_days`, `mgt` (since the start), `axle_passages`,
+//! `vertical_wear_mm`, `side_wear_mm`, `wear_45_mm`, `worn_area_mm2` | | `measure_bands` | `class`,
+//! `time_days`, `measure` (`sd_mm`, `sh_mm`, `qr_mm`, `radius_loss_mm`), `mean`, `sd`, `p05`,
+//! `p50`, `p95` (in the measure's unit), `count` | | `time_to_limit` | `sample`, `vehicle`,
+//! `class`, `days` (null when censored), `km` (to the limit, or to the horizon when censored),
+//! `limit` (null when censored), `censored` | | `workshop_load` | `month` (1-based, 30.4375-day
+//! months from day 0), `start_day`, `mean_wheelsets`, `p05_wheelsets`, `p50_wheelsets`,
+//! `p95_wheelsets` (wheelsets turned in the month, across samples), `mean_vehicle_visits`,
+//! `mean_volume_removed_cm3` | | `turnings` | `sample`, `vehicle`, `day`, `km`, `wheelsets`,
+//! `diameter_loss_mm`, `diameter_after_mm`, `volume_removed_cm3`, `reason`, `scrapped` | |
+//! `failures` | `sample`, `stage`, `reason` — written even when empty | | `samples` | `sample`,
+//! `friction_state`, `friction`, `wear_factor`, `irregularity_realisation` (null for quasi-static
+//! loads), `mean_daily_km`, `outcome` (`done` / `failed`) |
 
 use super::tables::{ColumnData, Table};
 use crate::planner::aggregate::{check_result, records_in_order, FoldError, Forecast, Spread};
@@ -28,12 +40,10 @@ use crate::planner::record::{PlanLayout, PlanResult, ProfileGrid, SampleOutcome,
 use crate::profile::MM;
 use crate::stats::manifold::PositionSummary;
 
-/// Metres per kilometre.
-const M_PER_KM: f64 = 1e3;
+use crate::units::KM as M_PER_KM;
 /// Cubic centimetres per cubic metre.
 const CM3_PER_M3: f64 = 1e6;
-/// Gross tonnes per MGt.
-const T_PER_MGT: f64 = 1e6;
+use crate::units::MGT_T as T_PER_MGT;
 
 /// Names of the tables, in the order [`forecast_tables`] returns them.
 pub const TABLE_NAMES: [&str; 10] = [

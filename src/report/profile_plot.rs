@@ -124,35 +124,15 @@ fn draw_profile_panel<DB: DrawingBackend>(
     y_range: (f64, f64),
     z_range: (f64, f64),
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-    let mut chart = ChartBuilder::on(area)
-        .margin(10)
-        .x_label_area_size(40)
-        .y_label_area_size(55)
-        .build_cartesian_2d(y_range.0..y_range.1, z_range.0..z_range.1)?;
-    chart
-        .configure_mesh()
-        .x_desc("lateral position y [mm] (field side →)")
-        .y_desc("z [mm] (up)")
-        .label_style((FONT_FAMILY, 14))
-        .draw()?;
-    for (i, lp) in profiles.iter().enumerate() {
-        let colour = series_colour(i);
-        chart
-            .draw_series(LineSeries::new(
-                lp.profile.points().iter().map(|p| (p.x / MM, p.y / MM)),
-                colour.stroke_width(2),
-            ))?
-            .label(lp.label.clone())
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
-            });
-    }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font((FONT_FAMILY, 14))
-        .draw()
+    let lines: Vec<(&str, Vec<(f64, f64)>)> = profiles
+        .iter()
+        .map(|lp| {
+            let points = lp.profile.points().iter().map(|p| (p.x / MM, p.y / MM));
+            (lp.label.as_str(), points.collect())
+        })
+        .collect();
+    let axes = ("lateral position y [mm] (field side →)", "z [mm] (up)");
+    draw_line_panel(area, y_range, z_range, axes, &lines)
 }
 
 fn draw_depth_panel<DB: DrawingBackend>(
@@ -167,25 +147,45 @@ fn draw_depth_panel<DB: DrawingBackend>(
             .chain([0.0]),
         0.1,
     );
+    let lines: Vec<(&str, Vec<(f64, f64)>)> = depths
+        .iter()
+        .map(|d| (d.label.as_str(), d.points_mm.clone()))
+        .collect();
+    let axes = (
+        "lateral position on the reference y [mm]",
+        "wear depth along the normal [mm]",
+    );
+    draw_line_panel(area, y_range, d_range, axes, &lines)
+}
+
+/// A panel of labelled lines, one series colour each in order, with its mesh (axis
+/// descriptions `axes`: x, y) and a legend.
+fn draw_line_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    x_range: (f64, f64),
+    y_range: (f64, f64),
+    axes: (&str, &str),
+    lines: &[(&str, Vec<(f64, f64)>)],
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     let mut chart = ChartBuilder::on(area)
         .margin(10)
         .x_label_area_size(40)
         .y_label_area_size(55)
-        .build_cartesian_2d(y_range.0..y_range.1, d_range.0..d_range.1)?;
+        .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)?;
     chart
         .configure_mesh()
-        .x_desc("lateral position on the reference y [mm]")
-        .y_desc("wear depth along the normal [mm]")
+        .x_desc(axes.0)
+        .y_desc(axes.1)
         .label_style((FONT_FAMILY, 14))
         .draw()?;
-    for (i, d) in depths.iter().enumerate() {
+    for (i, (label, points)) in lines.iter().enumerate() {
         let colour = series_colour(i);
         chart
             .draw_series(LineSeries::new(
-                d.points_mm.iter().cloned(),
+                points.iter().copied(),
                 colour.stroke_width(2),
             ))?
-            .label(d.label.clone())
+            .label(*label)
             .legend(move |(x, y)| {
                 PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
             });

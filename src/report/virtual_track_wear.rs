@@ -147,7 +147,8 @@ fn failures_markdown(report: &WearCheckReport) -> String {
         return "Failed solves: none.\n".to_string();
     }
     let mut md = format!(
-        "\nFailed solves: {} (their weight is excluded from both sides, see the planner's virtual_check docs):\n\n",
+        "\nFailed solves: {} (their weight is excluded from both sides, see the planner's \
+            virtual_check docs):\n\n",
         report.failures.len()
     );
     md.push_str("| vehicle type | R (m) | cant (mm) | V (km/h) | μ | in | reason |\n");
@@ -167,7 +168,8 @@ fn failures_markdown(report: &WearCheckReport) -> String {
     }
     for t in &report.types {
         md.push_str(&format!(
-            "\n{}: excluded {:.3} % of the full network's vehicle-km and {:.3} % of the virtual track's weight (friction-weighted).\n",
+            "\n{}: excluded {:.3} % of the full network's vehicle-km and {:.3} % of the virtual \
+                track's weight (friction-weighted).\n",
             t.vehicle_type,
             t.excluded_full_share * 100.0,
             t.excluded_virtual_share * 100.0

@@ -159,7 +159,10 @@ pub enum ScenarioError {
         path: PathBuf,
         source: Box<RouteError>,
     },
-    #[error("{path}: fleet.operational_case = \"{declared}\", but the files express case ({derived}): {description}")]
+    #[error(
+        "{path}: fleet.operational_case = \"{declared}\", but the files express case \
+        ({derived}): {description}"
+    )]
     CaseMismatch {
         path: PathBuf,
         declared: String,

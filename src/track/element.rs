@@ -32,8 +32,7 @@ use serde::{Deserialize, Serialize};
 use super::error::SectionError;
 use super::geometry::{Element, ElementKind};
 
-/// Millimetres per metre: files speak mm, the library m.
-const MM: f64 = 1e-3;
+use crate::units::MM;
 
 /// Tightest plausible radius, m. Trams are specified down to 15 m (e.g. the City Class tram's
 /// 15 m minimum radius quoted by the Bath tram proposal, bathtrams.uk); mainline stock needs
@@ -140,6 +139,24 @@ pub struct SectionSpec {
     pub start_heading_deg: f64,
     #[serde(rename = "element", default)]
     pub elements: Vec<ElementSpec>,
+}
+
+impl SectionSpec {
+    /// A section of `elements` starting at the origin along x, with the file defaults:
+    /// standard gauge, its cant base and the 1:40 rail inclination (the dynamics' own test
+    /// and settling tracks).
+    pub fn standard(name: &str, elements: Vec<ElementSpec>) -> Self {
+        SectionSpec {
+            name: Some(name.to_string()),
+            nominal_gauge_mm: default_gauge_mm(),
+            cant_base_mm: default_cant_base_mm(),
+            rail_inclination_one_in: default_rail_inclination_one_in(),
+            start_x_m: 0.0,
+            start_y_m: 0.0,
+            start_heading_deg: 0.0,
+            elements,
+        }
+    }
 }
 
 /// Global, SI values of a validated section.
@@ -724,7 +741,8 @@ mod tests {
     #[test]
     fn explicit_straight_end_written_as_inf_is_accepted() {
         let spec: SectionSpec = toml::from_str(
-            "[[element]]\nkind = \"transition\"\nlength_m = 50.0\nradius_start_m = inf\n[[element]]\nkind = \"arc\"\nlength_m = 5.0\nradius_m = 500.0\n",
+            "[[element]]\nkind = \"transition\"\nlength_m = 50.0\nradius_start_m = \
+                inf\n[[element]]\nkind = \"arc\"\nlength_m = 5.0\nradius_m = 500.0\n",
         )
         .unwrap();
         let (_, elements) = spec.resolve().unwrap();

@@ -22,7 +22,10 @@ pub enum SectionError {
         kind: &'static str,
         value: f64,
     },
-    #[error("element {index} ({kind}): {key} = {value} m is tighter than the plausible minimum radius of {min_m} m (the tightest tram curves); a typo?")]
+    #[error(
+        "element {index} ({kind}): {key} = {value} m is tighter than the plausible minimum \
+        radius of {min_m} m (the tightest tram curves); a typo?"
+    )]
     RadiusTooSmall {
         index: usize,
         kind: &'static str,
@@ -30,7 +33,10 @@ pub enum SectionError {
         value: f64,
         min_m: f64,
     },
-    #[error("element {index} ({kind}): {key} = {value} mm is outside 0..={max_mm} mm (the raise of the outer rail; the largest cant in service)")]
+    #[error(
+        "element {index} ({kind}): {key} = {value} mm is outside 0..={max_mm} mm (the raise of \
+        the outer rail; the largest cant in service)"
+    )]
     CantOutOfRange {
         index: usize,
         kind: &'static str,
@@ -38,14 +44,20 @@ pub enum SectionError {
         value: f64,
         max_mm: f64,
     },
-    #[error("element {index} ({kind}): {key} = {value} mm is given where the track is straight; cant needs a curve to say which rail is the outer one")]
+    #[error(
+        "element {index} ({kind}): {key} = {value} mm is given where the track is straight; \
+        cant needs a curve to say which rail is the outer one"
+    )]
     CantOnStraight {
         index: usize,
         kind: &'static str,
         key: &'static str,
         value: f64,
     },
-    #[error("element {index} ({kind}): {key} = {value} mm is outside 0..={max_mm} mm of plausible gauge widening")]
+    #[error(
+        "element {index} ({kind}): {key} = {value} mm is outside 0..={max_mm} mm of plausible \
+        gauge widening"
+    )]
     WideningOutOfRange {
         index: usize,
         kind: &'static str,
@@ -53,7 +65,8 @@ pub enum SectionError {
         value: f64,
         max_mm: f64,
     },
-    #[error("element {index} (transition): {key} gives curvature {value_per_km:.6} 1/km but the {neighbour} element {neighbour_index} ({neighbour_kind}) has {neighbour_per_km:.6} 1/km there; a transition must join its neighbours' curvature")]
+    #[error("element {index} (transition): {key} gives curvature {value_per_km:.6} 1/km but the \
+        {neighbour} element {neighbour_index} ({neighbour_kind}) has {neighbour_per_km:.6} 1/km there; a transition must join its neighbours' curvature")]
     TransitionMismatch {
         index: usize,
         key: &'static str,
@@ -63,7 +76,10 @@ pub enum SectionError {
         neighbour_kind: &'static str,
         neighbour_per_km: f64,
     },
-    #[error("element {index} (transition): {key} = {value} mm does not join the {neighbour} element {neighbour_index}, which has cant {neighbour_mm} mm there")]
+    #[error(
+        "element {index} (transition): {key} = {value} mm does not join the {neighbour} \
+        element {neighbour_index}, which has cant {neighbour_mm} mm there"
+    )]
     TransitionCantMismatch {
         index: usize,
         key: &'static str,
@@ -72,13 +88,17 @@ pub enum SectionError {
         neighbour_index: usize,
         neighbour_mm: f64,
     },
-    #[error("elements {index} and {next}: transitions {index} and {next} meet, so {key} of element {index} must be given (nothing else fixes the state where they join)")]
+    #[error(
+        "elements {index} and {next}: transitions {index} and {next} meet, so {key} of element \
+        {index} must be given (nothing else fixes the state where they join)"
+    )]
     AdjacentTransitionsUnresolved {
         index: usize,
         next: usize,
         key: &'static str,
     },
-    #[error("cant jumps from {before_mm} mm (element {index}, {kind}) to {after_mm} mm (element {next}, {next_kind}) (signed: > 0 right rail higher); rails are continuous: put a transition between them")]
+    #[error("cant jumps from {before_mm} mm (element {index}, {kind}) to {after_mm} mm (element \
+        {next}, {next_kind}) (signed: > 0 right rail higher); rails are continuous: put a transition between them")]
     CantJump {
         index: usize,
         kind: &'static str,
@@ -128,11 +148,16 @@ pub enum IrregularityError {
     UnknownFraClass { class: u8 },
     #[error("{key} = {value} must be a positive finite number")]
     NonPositive { key: &'static str, value: f64 },
-    #[error("the wavelength band {min_m} m .. {max_m} m is empty: wavelength_min_m must be smaller than wavelength_max_m")]
+    #[error(
+        "the wavelength band {min_m} m .. {max_m} m is empty: wavelength_min_m must be smaller \
+        than wavelength_max_m"
+    )]
     EmptyBand { min_m: f64, max_m: f64 },
-    #[error("wavelength_min_m = {min_m} m is not resolved at step_m = {step_m} m: it must exceed two steps ({} m, the Nyquist wavelength)", 2.0 * step_m)]
+    #[error("wavelength_min_m = {min_m} m is not resolved at step_m = {step_m} m: it must exceed \
+        two steps ({} m, the Nyquist wavelength)", 2.0 * step_m)]
     BandAboveNyquist { min_m: f64, step_m: f64 },
-    #[error("length_m = {length_m} m at step_m = {step_m} m gives {samples} samples, more than the limit of {max} (keep a realisation below ~{} km at this step)", (*max as f64) * step_m / 1000.0)]
+    #[error("length_m = {length_m} m at step_m = {step_m} m gives {samples} samples, more than the \
+        limit of {max} (keep a realisation below ~{} km at this step)", (*max as f64) * step_m / 1000.0)]
     TooManySamples {
         length_m: f64,
         step_m: f64,
@@ -170,7 +195,10 @@ pub enum MeasuredFileError {
         column: &'static str,
         value: String,
     },
-    #[error("{path}:{line}: column 's_m': the step from the previous row is {found_m} m but the file started with {expected_m} m; samples must be equally spaced and increasing")]
+    #[error(
+        "{path}:{line}: column 's_m': the step from the previous row is {found_m} m but the \
+        file started with {expected_m} m; samples must be equally spaced and increasing"
+    )]
     NonUniformStep {
         path: PathBuf,
         line: usize,

@@ -29,7 +29,7 @@ const COLUMNS: [&str; 5] = [
     "gauge_mm",
     "crosslevel_mm",
 ];
-const MM: f64 = 1e-3;
+use crate::units::MM;
 
 /// Reads a measured irregularity file.
 pub fn load_irregularity_csv(path: &Path) -> Result<Irregularities, MeasuredFileError> {

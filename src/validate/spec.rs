@@ -8,8 +8,8 @@
 //! name = "Tvärbanan km 10+450, outer rail"
 //! case = "cases/tvarbanan_10450.toml"   # relative to this file
 //! rail = "high"                         # high | low | left | right (the case's tracked rail)
-//! quantity = "worn_area_mm2"            # side_wear_mm | vertical_wear_mm | wear_45_mm | worn_area_mm2
-//! ratio_band = [0.6667, 1.5]            # accepted predicted/measured
+//! quantity = "worn_area_mm2"            # side_wear_mm | vertical_wear_mm | wear_45_mm |
+//! worn_area_mm2 ratio_band = [0.6667, 1.5]            # accepted predicted/measured
 //! source = "seed 001 Table 5-1"
 //! [[site.point]]
 //! mgt = 8.9                             # or vehicles = 51145 (× the case's gross vehicle mass)

@@ -287,16 +287,7 @@ pub fn arc_track(
 ) -> Result<(TrackTable, f64), DynamicsError> {
     let (rear, front) = model.extent_m();
     let length = front - rear + 2.0 * ARC_MARGIN_M + extra_m;
-    let spec = SectionSpec {
-        name: Some("steady curve".into()),
-        nominal_gauge_mm: 1435.0,
-        cant_base_mm: 1500.0,
-        rail_inclination_one_in: 40.0,
-        start_x_m: 0.0,
-        start_y_m: 0.0,
-        start_heading_deg: 0.0,
-        elements: vec![arc_element(case, length)],
-    };
+    let spec = SectionSpec::standard("steady curve", vec![arc_element(case, length)]);
     let section = Section::new(&spec).map_err(|e| DynamicsError::Section(e.to_string()))?;
     Ok((TrackTable::new(&section, None)?, ARC_MARGIN_M - rear))
 }
@@ -460,15 +451,9 @@ fn settle(
     settings: &DynamicsSettings,
 ) -> Result<DVector<f64>, DynamicsError> {
     let (rear, front) = model.extent_m();
-    let spec = SectionSpec {
-        name: Some("settling run".into()),
-        nominal_gauge_mm: 1435.0,
-        cant_base_mm: 1500.0,
-        rail_inclination_one_in: 40.0,
-        start_x_m: 0.0,
-        start_y_m: 0.0,
-        start_heading_deg: 0.0,
-        elements: vec![
+    let spec = SectionSpec::standard(
+        "settling run",
+        vec![
             ElementSpec::Straight {
                 length_m: front - rear + 1.0,
                 rail_inclination_one_in: None,
@@ -483,7 +468,7 @@ fn settle(
             },
             arc_element(case, SETTLING_DISTANCE_M + front - rear),
         ],
-    };
+    );
     let section = Section::new(&spec).map_err(|e| DynamicsError::Section(e.to_string()))?;
     let track = TrackTable::new(&section, None)?;
     let options = RunOptions {

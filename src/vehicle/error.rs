@@ -36,7 +36,8 @@ pub enum VehicleError {
         known: String,
     },
     #[error(
-        "{file}: the bodies are not all connected by suspension elements: {{{first}}} is not joined to {{{rest}}}"
+        "{file}: the bodies are not all connected by suspension elements: {{{first}}} is not \
+            joined to {{{rest}}}"
     )]
     Unconnected {
         file: PathBuf,
@@ -51,10 +52,14 @@ pub enum VehicleError {
         message: String,
     },
     #[error(
-        "{file}: body {body:?} rests on nothing: give it a suspension element with vertical stiffness (stiffness_kn_per_m.z > 0) that lists it first in `between`"
+        "{file}: body {body:?} rests on nothing: give it a suspension element with vertical \
+            stiffness (stiffness_kn_per_m.z > 0) that lists it first in `between`"
     )]
     NoSupport { file: PathBuf, body: String },
-    #[error("{file}: the vertical load path loops through {bodies}: every body must rest on bodies nearer the wheelsets")]
+    #[error(
+        "{file}: the vertical load path loops through {bodies}: every body must rest on bodies \
+        nearer the wheelsets"
+    )]
     SupportCycle { file: PathBuf, bodies: String },
 }
 
@@ -62,7 +67,8 @@ pub enum VehicleError {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum DynamicsError {
     #[error(
-        "derailment by flange climb at {distance_m:.2} m: wheelset {wheelset} ({name}), {side} wheel climbed {climb_mm:.1} mm up its flange; Y/Q = {y_over_q:.2} (Nadal limit {nadal_limit:.2})"
+        "derailment by flange climb at {distance_m:.2} m: wheelset {wheelset} ({name}), {side} \
+            wheel climbed {climb_mm:.1} mm up its flange; Y/Q = {y_over_q:.2} (Nadal limit {nadal_limit:.2})"
     )]
     FlangeClimb {
         distance_m: f64,
@@ -74,7 +80,8 @@ pub enum DynamicsError {
         nadal_limit: f64,
     },
     #[error(
-        "wheel unloading at {distance_m:.2} m: wheelset {wheelset} ({name}), {side} wheel carries {q_n:.0} N (static {static_n:.0} N)"
+        "wheel unloading at {distance_m:.2} m: wheelset {wheelset} ({name}), {side} wheel carries \
+            {q_n:.0} N (static {static_n:.0} N)"
     )]
     WheelLift {
         distance_m: f64,
@@ -100,14 +107,21 @@ pub enum DynamicsError {
         requirement: &'static str,
     },
     #[error(
-        "the section ({length_m:.1} m) is too short: the vehicle needs {needed_m:.1} m between its first and last body plus the run"
+        "the section ({length_m:.1} m) is too short: the vehicle needs {needed_m:.1} m between its \
+            first and last body plus the run"
     )]
     SectionTooShort { length_m: f64, needed_m: f64 },
     #[error("the section could not be built: {0}")]
     Section(String),
-    #[error("steady curving did not converge after {iterations} iterations (residual {residual:.3e} of the weight scale)")]
+    #[error(
+        "steady curving did not converge after {iterations} iterations (residual \
+        {residual:.3e} of the weight scale)"
+    )]
     NoEquilibrium { iterations: usize, residual: f64 },
-    #[error("the time-domain run stopped after its budget of {steps} integration steps, {distance_m:.1} m into the section")]
+    #[error(
+        "the time-domain run stopped after its budget of {steps} integration steps, \
+        {distance_m:.1} m into the section"
+    )]
     StepBudget { steps: u64, distance_m: f64 },
 }
 

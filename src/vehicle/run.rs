@@ -273,7 +273,11 @@ fn failure(
                     source: ContactError::ShiftOutsideTable { shift_mm, .. },
                     ..
                 }) => {
-                    let side = if shift_mm > 0.0 { Side::Left } else { Side::Right };
+                    let side = if shift_mm > 0.0 {
+                        Side::Left
+                    } else {
+                        Side::Right
+                    };
                     let last = recorder.last_wheel(wheelset, side);
                     let table = &system.contacts.tables[wheelset];
                     let onset = table.climb_onset(side);
@@ -282,22 +286,32 @@ fn failure(
                         wheelset,
                         name,
                         side,
-                        climb_mm: last.map_or(f64::NAN, |w| w.climb_m * 1e3).max(shift_mm.abs() - onset.shift.abs() * 1e3),
+                        climb_mm: last
+                            .map_or(f64::NAN, |w| w.climb_m * 1e3)
+                            .max(shift_mm.abs() - onset.shift.abs() * 1e3),
                         y_over_q: last.map_or(f64::NAN, |w| w.y_over_q),
-                        nadal_limit: nadal(onset.contact_angle, system.settings.friction[side.index()]),
+                        nadal_limit: nadal(
+                            onset.contact_angle,
+                            system.settings.friction[side.index()],
+                        ),
                     }
                 }
                 // A wheel that lifts from an accepted state with some load left is a
                 // physical unloading; one whose last accepted load was still high lifted in a
                 // trial state of an unstable integration.
-                Some(lift @ DynamicsError::WheelLift { .. }) if recorder.last_load_ratio < 0.5 => lift,
+                Some(lift @ DynamicsError::WheelLift { .. }) if recorder.last_load_ratio < 0.5 => {
+                    lift
+                }
                 Some(other) => DynamicsError::Diverged {
                     distance_m: s,
                     reason: format!("the step size fell to {step:.2e} s; last failure: {other}"),
                 },
                 None => DynamicsError::Diverged {
                     distance_m: s,
-                    reason: format!("the step size fell to {step:.2e} s (the motion is too fast for the error control)"),
+                    reason: format!(
+                        "the step size fell to {step:.2e} s (the motion is too fast \
+                        for the error control)"
+                    ),
                 },
             }
         }

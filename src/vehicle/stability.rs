@@ -48,19 +48,13 @@ pub struct HuntingOutcome {
 /// A straight section for the vehicle and the run.
 pub fn straight_track(model: &VehicleModel, distance_m: f64) -> Result<TrackTable, DynamicsError> {
     let (rear, front) = model.extent_m();
-    let spec = SectionSpec {
-        name: Some("straight".into()),
-        nominal_gauge_mm: 1435.0,
-        cant_base_mm: 1500.0,
-        rail_inclination_one_in: 40.0,
-        start_x_m: 0.0,
-        start_y_m: 0.0,
-        start_heading_deg: 0.0,
-        elements: vec![ElementSpec::Straight {
+    let spec = SectionSpec::standard(
+        "straight",
+        vec![ElementSpec::Straight {
             length_m: distance_m + front - rear + 1.0,
             rail_inclination_one_in: None,
         }],
-    };
+    );
     let section = Section::new(&spec).map_err(|e| DynamicsError::Section(e.to_string()))?;
     TrackTable::new(&section, None)
 }

@@ -11,9 +11,9 @@
 //! * Bank angle β > 0 lowers the left rail (the track module's cant angle, banked towards a
 //!   left curve's centre). A body's roll φ (> 0 lifts its left side) is measured from its
 //!   own track plane; the track plane itself is rolled by −β about the running direction.
-//! * Irregularities ([`crate::track::Irregularities`], Catmull–Rom cubic between samples): the lateral
-//!   offsets of the two rails (alignment ± gauge/2) and the cross-level, which wheelsets see
-//!   as an extra bank −c/b (c > 0 raises the left rail; b the cant base). The vertical
+//! * Irregularities ([`crate::track::Irregularities`], Catmull–Rom cubic between samples): the
+//!   lateral offsets of the two rails (alignment ± gauge/2) and the cross-level, which wheelsets
+//!   see as an extra bank −c/b (c > 0 raises the left rail; b the cant base). The vertical
 //!   channel is not used: the vehicle model has no vertical degrees of freedom.
 //! * **Run-in ramp**: a run starts with every body centred on the nominal track, so the
 //!   irregularities are faded in over the first [`IRREGULARITY_RAMP_M`] the vehicle runs

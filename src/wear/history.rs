@@ -10,15 +10,16 @@
 //! | `speed_mps` or `speed_kmh` | m/s or km/h | rolling speed (exactly one of the two) |
 //! | `side` | — | `left` or `right` wheel |
 //! | `patch` | — | patch index at that wheel (0, 1, … for tread and flange) |
-//! | `y_wheel_mm` | mm | contact point lateral position on the wheel profile, in the wheel file's coordinates |
-//! | `y_rail_mm` | mm | contact point lateral position on the rail profile, in the rail file's coordinates |
-//! | `contact_angle_rad` | rad | contact angle |
+//! | `y_wheel_mm` | mm | contact point lateral position on the wheel profile, in the wheel file's
+//! coordinates | | `y_rail_mm` | mm | contact point lateral position on the rail profile, in the
+//! rail file's coordinates | | `contact_angle_rad` | rad | contact angle |
 //! | `rolling_radius_mm` | mm | rolling radius at the contact point |
 //! | `a_mm`, `b_mm` | mm | patch semi-axes, rolling and lateral direction |
 //! | `normal_force_n` | N | normal force, > 0 |
 //! | `creep_long`, `creep_lat` | — | longitudinal and lateral creepage |
 //! | `spin_per_m` | 1/m | spin creepage |
-//! | `share` (optional) | — | share of the running time the patch stands for, in (0, 1]; 1 when absent (railwear's own runs write < 1 for the two point sets blended across a contact jump) |
+//! | `share` (optional) | — | share of the running time the patch stands for, in (0, 1]; 1 when
+//! absent (railwear's own runs write < 1 for the two point sets blended across a contact jump) |
 //!
 //! These are the columns `railwear contact scan` writes, plus the run's distance, speed and
 //! creepages. Each sample stands for the track length half-way to its neighbours (the first

@@ -299,14 +299,15 @@ fn cone_has_its_linearised_conicity() {
     );
 }
 
-/// EN 15302 conicity of new S1002 on UIC60 1:40 at 3 mm: REFERENCE §4.5 gives ≈ 0.18 (derived
-/// from the benchmark, elastic and yawed) and asks for the Annex F tolerance ±min(0.05, ½·tan γe).
+/// EN 15302 conicity of new S1002 on UIC60 1:40 at 3 mm: REFERENCE Part 2 §4.5 gives ≈ 0.18
+/// (derived from the benchmark, elastic and yawed) and asks for the Annex F tolerance ±min(0.05,
+/// ½·tan γe).
 #[test]
 fn s1002_uic60_conicity_at_3_mm() {
     let table = ContactTable::build(&manchester(), &ShiftRange::default()).unwrap();
     let c = table.equivalent_conicity(3e-3).unwrap();
     assert!((c - 0.18).abs() < 0.05, "tan γe(3 mm) = {c}");
-    // REFERENCE §4.3 evaluated both definitions on the benchmark's (elastic, yawed) Δr:
+    // REFERENCE Part 2 §4.3 evaluated both definitions on the benchmark's (elastic, yawed) Δr:
     // 0.224/0.223, 0.182/0.182, 0.164/0.164 at 2/3/4 mm. Ours is rigid and unyawed; observed
     // differences ≤ 0.005, inside the Annex F tolerance (±0.05): 0.01. At 1 mm CONTACT's Δr at
     // 0.5 mm differs (see `delta_r_matches_the_benchmark`), so 1 mm is not compared. The two

@@ -214,7 +214,7 @@ fn carter_creep_curve_for_a_slender_patch() {
     assert!(worst_fastrip < 0.02);
 }
 
-/// Polach's published limits (Polach 1999 §2; REFERENCE §3.3/§5.1):
+/// Polach's published limits (Polach 1999 §2; REFERENCE §3.3/Part 2 §5.1):
 /// * small creepage: F = (2Qμ/π)(k_A + k_S)ε + O(ε³) → Kalker's linear forces for
 ///   k_A = k_S = 1 (ε ∝ creepage, so at ξ = 1e-8 the cubic term is ~1e-12 relative);
 /// * with the 2005 reduction factors the initial slope is reduced by (k_A + k_S)/2;

@@ -11,6 +11,8 @@ use std::path::{Path, PathBuf};
 
 /// Lowest first; a module uses only modules of layers below its own.
 const LAYERS: &[&[&str]] = &[
+    // The unit factors, below everything.
+    &["units"],
     // Free of railway terms, or a single kind of geometry.
     &["progress", "stats", "profile", "track"],
     &["contact", "network"],
@@ -227,7 +229,7 @@ fn every_arrow_of_the_library_runs_down() {
 
 #[test]
 fn an_upward_use_is_found() {
-    // wear (layer 2) taking a planner type is the arrow the test exists to catch; the same
+    // wear (layer 3) taking a planner type is the arrow the test exists to catch; the same
     // path in a comment or a string is none.
     let code = code_of(
         "use crate::contact::Side;\n\

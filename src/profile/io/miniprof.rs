@@ -91,7 +91,11 @@ pub(super) fn parse(
         if n != raw.points.len() && !raw.points.is_empty() {
             return Err(syntax(
                 line,
-                format!("XYPoints={n} but the file holds {} points (truncated or garbled, last line {last_line})", raw.points.len()),
+                format!(
+                    "XYPoints={n} but the file holds {} points (truncated or garbled, last \
+                    line {last_line})",
+                    raw.points.len()
+                ),
             ));
         }
     }

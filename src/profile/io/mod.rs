@@ -2,9 +2,14 @@
 //!
 //! | format | extensions | file axes (as the format defines them) |
 //! |---|---|---|
-//! | two-column text | `.csv`, `.txt`, `.dat` | y, z in mm; `,`, `;`, tab or blanks between; `#` comments; one optional header line. Axes as railwear writes them (y to the field side, z up); a flipped or mirrored file is detected and corrected (see [`crate::profile::clean`]) |
-//! | SIMPACK | `.prw` (wheel), `.prr` (rail) | `header`/`spline`/`point` blocks; `units.len.f` (file units per m), `mirror.y`, `mirror.z`, `inversion` applied; after them y points to the field side and z **down** (CONTACT's canonical form) |
-//! | MiniProf | `.whl` (wheel), `.ban` (rail) | `Key=Value` header, blank line, columns per `ColumnDef` (X and Y used). Wheel: X from the flange back towards the field side, Y towards the flange tip (down). Rail: X towards the gauge side, Y up |
+//! | two-column text | `.csv`, `.txt`, `.dat` | y, z in mm; `,`, `;`, tab or blanks between; `#`
+//! comments; one optional header line. Axes as railwear writes them (y to the field side, z up); a
+//! flipped or mirrored file is detected and corrected (see [`crate::profile::clean`]) | | SIMPACK |
+//! `.prw` (wheel), `.prr` (rail) | `header`/`spline`/`point` blocks; `units.len.f` (file units per
+//! m), `mirror.y`, `mirror.z`, `inversion` applied; after them y points to the field side and z
+//! **down** (CONTACT's canonical form) | | MiniProf | `.whl` (wheel), `.ban` (rail) | `Key=Value`
+//! header, blank line, columns per `ColumnDef` (X and Y used). Wheel: X from the flange back
+//! towards the field side, Y towards the flange tip (down). Rail: X towards the gauge side, Y up |
 //!
 //! Every error names the file and the line. The writer emits the internal frame in mm.
 
@@ -210,7 +215,8 @@ fn resolve_kind(
         ProfileKind::Rail
     };
     notes.push(format!(
-        "taken as a {kind} profile from its lateral extent ({extent_mm:.1} mm); pass --kind to override"
+        "taken as a {kind} profile from its lateral extent ({extent_mm:.1} mm); pass --kind to \
+            override"
     ));
     Ok(kind)
 }
