@@ -18,6 +18,21 @@ pub trait Progress: Send + Sync {
     fn note(&self, _what: &str) {}
     /// The work is over, done or failed: a display may clear itself.
     fn end(&self) {}
+    /// Which developer traces this observer wants (none by default).
+    fn tracing(&self) -> Tracing {
+        Tracing::default()
+    }
+    /// One line of a trace it asked for.
+    fn trace(&self, _line: &str) {}
+}
+
+/// Developer traces of the planner's trajectories: each step's loads and controlled tries
+/// (`steps`), and each try's wear along its Euler path (`path`, with `steps`; it costs six
+/// more wear-load evaluations per try, so it is asked for, never on by default).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Tracing {
+    pub steps: bool,
+    pub path: bool,
 }
 
 /// Shows nothing.

@@ -5,10 +5,21 @@ use std::sync::Arc;
 
 use indicatif::{ProgressBar, ProgressStyle};
 
-use crate::progress::{Progress, SharedProgress};
+use crate::progress::{Progress, SharedProgress, Tracing};
 
-/// An `indicatif` bar as a progress observer.
+/// An `indicatif` bar as a progress observer; the developer traces it was asked for are
+/// printed above it.
 pub struct Bar(pub ProgressBar);
+
+/// The traces the environment asks for: `RAILWEAR_TRACE` (each trajectory step and
+/// controlled try), with `RAILWEAR_TRACE_PATH` also each try's Euler path.
+pub fn tracing_from_env() -> Tracing {
+    let steps = std::env::var_os("RAILWEAR_TRACE").is_some();
+    Tracing {
+        steps,
+        path: steps && std::env::var_os("RAILWEAR_TRACE_PATH").is_some(),
+    }
+}
 
 impl Progress for Bar {
     fn begin(&self, total: u64) {
@@ -25,6 +36,12 @@ impl Progress for Bar {
     }
     fn end(&self) {
         self.0.finish_and_clear();
+    }
+    fn tracing(&self) -> Tracing {
+        tracing_from_env()
+    }
+    fn trace(&self, line: &str) {
+        self.0.suspend(|| eprintln!("{line}"));
     }
 }
 

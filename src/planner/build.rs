@@ -20,6 +20,7 @@ use crate::planner::time_domain::TimeDomainCore;
 use crate::planner::trajectory::{
     RailTraffic, RailTrajectory, StepSettings, WeightedCell, WheelTrajectory,
 };
+use crate::progress::SharedProgress;
 use crate::scenario::planner_settings::{LoadModel, LoadState};
 use crate::scenario::Scenario;
 use crate::vehicle::VehicleModel;
@@ -62,6 +63,7 @@ pub(super) fn load_core<'a>(
 pub(super) fn build_trajectories<'a>(
     scenario: &'a Scenario,
     p: &'a Prepared,
+    observer: &SharedProgress,
 ) -> Result<Trajectories<'a>, PlannerError> {
     let steps = step_settings(scenario);
     let states = scenario.planner.load_states();
@@ -103,6 +105,7 @@ pub(super) fn build_trajectories<'a>(
                         p.set_grids[set].clone(),
                         profiles.clone(),
                         steps,
+                        observer.clone(),
                     )
                     .map(Mutex::new)
                     .map_err(|m| PlannerError::Setup(format!("wheel trajectory: {m}")))
@@ -126,7 +129,8 @@ pub(super) fn build_trajectories<'a>(
                 .enumerate()
                 .map(|(i, &state)| {
                     let own: Vec<&WheelStates> = own_states.iter().map(|s| &s[i]).collect();
-                    rail_trajectory(scenario, p, spec, (state, &own), steps).map(Mutex::new)
+                    rail_trajectory(scenario, p, spec, (state, &own), steps, observer)
+                        .map(Mutex::new)
                 })
                 .collect::<Result<Vec<_>, _>>()
         })
@@ -181,6 +185,7 @@ pub(super) fn rail_trajectory<'a>(
     spec: &RailSpec,
     (state, own): (LoadState, &[&WheelStates]),
     steps: StepSettings,
+    observer: &SharedProgress,
 ) -> Result<RailTrajectory<'a>, PlannerError> {
     let friction = scenario.planner.friction_on(spec.friction_classes, state);
     // Straight sections wear under time-domain loads only (steady curving has no creepage
@@ -234,6 +239,7 @@ pub(super) fn rail_trajectory<'a>(
         spec.rails.profiles.clone(),
         spec.rails.gauge_m,
         steps,
+        observer.clone(),
     )
     .map_err(|message| PlannerError::Setup(format!("rail trajectory: {message}")))
 }

@@ -201,7 +201,7 @@ pub fn plan_policies(
         // wheel trajectory over the horizon).
         scenario.planner.rail_wheel_states = 1;
     }
-    let trajectories = build_trajectories(&scenario, &prepared)?;
+    let trajectories = build_trajectories(&scenario, &prepared, &options.progress)?;
     let pool = match options.threads {
         Some(n) => Some(
             rayon::ThreadPoolBuilder::new()
@@ -428,7 +428,7 @@ mod tests {
         // The states are given below; the trajectories need not find their own.
         s.planner.rail_wheel_states = 1;
         let p = prepare(&s, &one_sample()).unwrap();
-        let trajectories = build_trajectories(&s, &p).unwrap();
+        let trajectories = build_trajectories(&s, &p, &Default::default()).unwrap();
         let new = p.starts.sets[0].1.clone();
         let worn = {
             let mut t = trajectories.wheels[0][0].lock().unwrap();
@@ -444,8 +444,15 @@ mod tests {
             .expect("a curved rail");
         let state = s.planner.load_states()[0];
         let loads = |states: WheelStates| {
-            let mut t =
-                rail_trajectory(&s, &p, spec, (state, &[&states]), step_settings(&s)).unwrap();
+            let mut t = rail_trajectory(
+                &s,
+                &p,
+                spec,
+                (state, &[&states]),
+                step_settings(&s),
+                &Default::default(),
+            )
+            .unwrap();
             let rails = t.steps[0].profiles.clone();
             t.loads_at(&rails).unwrap().unwrap()
         };

@@ -121,7 +121,7 @@ fn with_reference_trajectories<T>(
         progress: Default::default(),
     };
     let p = prepare(&scenario, &options)?;
-    let t = build_trajectories(&scenario, &p)?;
+    let t = build_trajectories(&scenario, &p, &options.progress)?;
     let friction = &scenario.planner.friction;
     let best = friction.iter().map(|f| f.1).fold(0.0, f64::max);
     let state = scenario

@@ -27,8 +27,9 @@
 //! * **Rails**: both rails of the representative curve evolve together under the fleet's
 //!   initial wheels and the other traffic's wheel classes (seed 003 §7, the rails see the
 //!   class mix of the traffic), one rail trajectory per distinct curve.
-//! * **Tracing**: with the environment variable `RAILWEAR_TRACE` set, every step is logged
-//!   to stderr (distance, evaluations, reused solves) — to see where a long forecast spends
+//! * **Tracing**: for an observer that asks for it ([`crate::progress::Tracing`]; the command
+//!   line does with the environment variable `RAILWEAR_TRACE`), every step is logged
+//!   to the observer (distance, evaluations, reused solves) — to see where a long forecast spends
 //!   its time; with controlled steps also every try (its estimate, the Sd/Sh/qR gaps, the
 //!   cells whose wear changed by a quarter), and with `RAILWEAR_TRACE_PATH` each cell's wear
 //!   along the try's Euler path (six more evaluations per try: a diagnostic).
@@ -43,6 +44,7 @@ use crate::planner::rail_wheels::RailWheelState;
 use crate::planner::record::{ConvergedByStage, ProfileGrid, SeizureWatch, StepCounts};
 use crate::profile::measures::{radius_loss, rail_wear, wheel_measures};
 use crate::profile::{GeometryError, Profile};
+use crate::progress::{Progress, SharedProgress, Tracing};
 use crate::scenario::planner_settings::{StepDepth, WheelPositions};
 use crate::simulate::PressureDiagnostics;
 use crate::vehicle::curving::WarmStart;
@@ -220,25 +222,9 @@ pub struct WheelTrajectory<'a> {
     /// `RAILWEAR_TRACE`: per cell of the last evaluation, its radius, its share-weighted
     /// wheel wear (sum of depths per metre) and its equilibrium positions.
     traced_cells: Vec<TracedCell>,
-    /// The tracing asked for by the environment, read once (not per cell and step).
-    trace: Trace,
-}
-
-/// Which `RAILWEAR_TRACE*` variables are set.
-#[derive(Debug, Clone, Copy, Default)]
-struct Trace {
-    steps: bool,
-    path: bool,
-}
-
-impl Trace {
-    fn from_env() -> Self {
-        let steps = std::env::var_os("RAILWEAR_TRACE").is_some();
-        Trace {
-            steps,
-            path: steps && std::env::var_os("RAILWEAR_TRACE_PATH").is_some(),
-        }
-    }
+    /// Who is told of the developer traces, and which it asked for (read once).
+    observer: SharedProgress,
+    tracing: Tracing,
 }
 
 /// What `RAILWEAR_TRACE` keeps of a cell's evaluation.
@@ -252,7 +238,7 @@ struct TracedCell {
 /// `RAILWEAR_TRACE`: the cells whose wheel wear changed by more than a quarter between the
 /// start and the midpoint state of a controlled try, with the largest change of their
 /// equilibrium's positions (m or rad): a jump of millimetres is another branch.
-fn trace_cell_changes(start: &[TracedCell], mid: &[TracedCell]) {
+fn trace_cell_changes(out: &dyn Progress, start: &[TracedCell], mid: &[TracedCell]) {
     for (c, (a, b)) in start.iter().zip(mid).enumerate() {
         let change = (b.wear - a.wear).abs() / a.wear.abs().max(b.wear.abs()).max(1e-300);
         if change > 0.25 {
@@ -260,11 +246,11 @@ fn trace_cell_changes(start: &[TracedCell], mid: &[TracedCell]) {
                 (Some(p), Some(q)) if p.len() == q.len() => (p - q).amax(),
                 _ => f64::NAN,
             };
-            eprintln!(
+            out.trace(&format!(
                 "    cell {c} (R {:.0} m): wheel wear {:.3e} -> {:.3e}, equilibrium moved by \
                  {moved:.2e}",
                 a.radius_m, a.wear, b.wear
-            );
+            ));
         }
     }
 }
@@ -667,6 +653,7 @@ impl<'a> WheelTrajectory<'a> {
         grids: Vec<ProfileGrid>,
         initial: Vec<Profile>,
         settings: StepSettings,
+        observer: SharedProgress,
     ) -> Result<Self, String> {
         // Every state on the update's node count, so the loads of one state fit the next.
         let initial = initial
@@ -709,7 +696,8 @@ impl<'a> WheelTrajectory<'a> {
             stop: None,
             memory: SolveMemory::with_cells(cells_count),
             traced_cells: Vec::new(),
-            trace: Trace::from_env(),
+            tracing: observer.tracing(),
+            observer,
         })
     }
 
@@ -735,7 +723,7 @@ impl<'a> WheelTrajectory<'a> {
                 },
                 &mut self.memory.tally,
             )?;
-            if self.trace.steps {
+            if self.tracing.steps {
                 self.traced_cells.truncate(c);
                 self.traced_cells.push(TracedCell {
                     radius_m: cell.case.radius_m,
@@ -823,11 +811,11 @@ impl<'a> WheelTrajectory<'a> {
             next.measures.push(wheel_state(&profile, &self.initial[w])?);
             next.profiles.push(profile);
         }
-        if self.trace.steps {
+        if self.tracing.steps {
             for (w, load) in loads.iter().enumerate() {
-                trace_wheel_load(w, load, &last.profiles[w], step_m);
+                trace_wheel_load(&*self.observer, w, load, &last.profiles[w], step_m);
             }
-            eprintln!(
+            self.observer.trace(&format!(
                 "wheel step {} to {:.0} km ({} cells, {} evaluations, {} reused); \
                  worst wheel Sd {:.2} mm, Sh {:.2} mm, qR {:.2} mm",
                 self.steps.len(),
@@ -846,7 +834,7 @@ impl<'a> WheelTrajectory<'a> {
                     .map(|m| m.qr_m)
                     .fold(f64::INFINITY, f64::min)
                     * 1e3,
-            );
+            ));
         }
         self.refresh_geometry(&sizing, step_m, &next.profiles);
         self.steps.push(next);
@@ -898,10 +886,17 @@ impl<'a> WheelTrajectory<'a> {
             let (taken_m, next) = self.update_wheels(start, &mid_loads, step_m)?;
             let (_, euler) = self.update_wheels(start, loads, taken_m)?;
             let error_m = state_error_m(start, &euler, &next)?;
-            if self.trace.steps {
-                trace_controlled_try(taken_m / 1e3, error_m, start, &euler, &next);
-                trace_cell_changes(&start_cells, &self.traced_cells);
-                if self.trace.path {
+            if self.tracing.steps {
+                trace_controlled_try(
+                    &*self.observer,
+                    taken_m / 1e3,
+                    error_m,
+                    start,
+                    &euler,
+                    &next,
+                );
+                trace_cell_changes(&*self.observer, &start_cells, &self.traced_cells);
+                if self.tracing.path {
                     self.trace_wear_path(start, loads, taken_m, &start_cells)?;
                 }
             }
@@ -944,7 +939,8 @@ impl<'a> WheelTrajectory<'a> {
         }
         for (c, row) in rows.iter().enumerate() {
             let text: Vec<String> = row.iter().map(|w| format!("{w:.3e}")).collect();
-            eprintln!("    path cell {c}: {}", text.join(" "));
+            self.observer
+                .trace(&format!("    path cell {c}: {}", text.join(" ")));
         }
         Ok(())
     }
@@ -1070,23 +1066,24 @@ fn locate(
 }
 
 /// `RAILWEAR_TRACE`: where a wheel's load of a step is deepest and its worn area.
-fn trace_wheel_load(w: usize, load: &WearLoad, profile: &Profile, step_m: f64) {
+fn trace_wheel_load(out: &dyn Progress, w: usize, load: &WearLoad, profile: &Profile, step_m: f64) {
     let (node, depth) =
         load.depth
             .iter()
             .enumerate()
             .fold((0, 0.0), |a, (i, &d)| if d > a.1 { (i, d) } else { a });
-    eprintln!(
+    out.trace(&format!(
         "  wheel {} deepest {:.3} mm at y {:.1} mm over the step",
         w + 1,
         depth * step_m * 1e3,
         profile.points()[node].x * 1e3
-    );
+    ));
 }
 
 /// `RAILWEAR_TRACE`: a controlled wheel step's try, its estimate and the measure gaps
 /// (Sd, Sh, qR) of the wheel that sets it.
 fn trace_controlled_try(
+    out: &dyn Progress,
     step_km: f64,
     error_m: f64,
     start: &[Profile],
@@ -1103,13 +1100,13 @@ fn trace_controlled_try(
             m(a).total_cmp(&m(b))
         })
         .unwrap_or([0.0; 3]);
-    eprintln!(
+    out.trace(&format!(
         "  controlled try {step_km:.1} km: estimate {:.4} mm (Sd {:+.4}, Sh {:+.4}, qR {:+.4})",
         error_m * 1e3,
         gaps[0] * 1e3,
         gaps[1] * 1e3,
         gaps[2] * 1e3
-    );
+    ));
 }
 
 /// Halvings of a step whose profile update folds or loops a profile before the trajectory
@@ -1213,6 +1210,8 @@ pub struct RailTrajectory<'a> {
     /// Why it cannot go on, once it cannot (`None`: it can be extended).
     stop: Option<TrajectoryEnd>,
     memory: SolveMemory,
+    observer: SharedProgress,
+    tracing: Tracing,
 }
 
 fn rail_state(profile: &Profile, initial: &Profile) -> Result<RailState, String> {
@@ -1232,6 +1231,7 @@ impl<'a> RailTrajectory<'a> {
         initial: [Profile; 2],
         gauge_m: f64,
         settings: StepSettings,
+        observer: SharedProgress,
     ) -> Result<Self, String> {
         let initial = [
             initial[0]
@@ -1256,6 +1256,8 @@ impl<'a> RailTrajectory<'a> {
             steps: vec![first],
             stop: None,
             memory: SolveMemory::with_cells(0),
+            tracing: observer.tracing(),
+            observer,
         })
     }
 
@@ -1376,8 +1378,11 @@ impl<'a> RailTrajectory<'a> {
             rail_state(&profiles[1], &self.initial[1])?,
         ];
         let passages = last.passages + step;
-        if std::env::var_os("RAILWEAR_TRACE").is_some() {
-            eprintln!("rail step {} to {passages:.0} passages", self.steps.len());
+        if self.tracing.steps {
+            self.observer.trace(&format!(
+                "rail step {} to {passages:.0} passages",
+                self.steps.len()
+            ));
         }
         self.steps.push(RailStep {
             passages,
