@@ -14,6 +14,7 @@ use crate::profile::measures::{
 };
 use crate::profile::standard::{a32, bv50, s1002, uic60, RailInclination};
 use crate::profile::wear_ops::depth_along_normals;
+use crate::profile::ProfilePoint;
 use crate::profile::{Profile, ProfileKind, MM};
 use crate::report::profile_plot::{plot_profiles, DepthSeries, LabelledProfile};
 
@@ -310,6 +311,6 @@ fn depth_series(reference: &Profile, worn: &Profile) -> Vec<(f64, f64)> {
         .points()
         .iter()
         .zip(depth_along_normals(reference, worn))
-        .filter_map(|(p, d)| d.map(|d| (p.x / MM, d / MM)))
+        .filter_map(|(p, d)| d.map(|d| (p.y_m() / MM, d / MM)))
         .collect()
 }

@@ -63,8 +63,10 @@ pub struct TrackArgs {
 /// `railwear curving`.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Signs: lateral displacement, angle of attack and Y are positive towards the OUTSIDE of the curve \
-(attack: the wheelset's front turned outwards); Q is the vertical force on the rail. A radius > 0 is a left curve, < 0 a right curve."
+    after_help = "Signs: lateral displacement, angle of attack and Y are positive towards the \
+        OUTSIDE of the curve \
+(attack: the wheelset's front turned outwards); Q is the vertical force on the rail. A radius > 0 \
+        is a left curve, < 0 a right curve."
 )]
 pub struct CurvingArgs {
     /// Vehicle file (TOML), or a bundled vehicle: manchester, sirio, a32.

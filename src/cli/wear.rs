@@ -11,6 +11,7 @@ use crate::contact::{Material, Side, TractionBound};
 use crate::profile::io::{read_profile, ReadOptions, ReadProfile};
 use crate::profile::measures::{radius_loss, rail_wear, wheel_measures};
 use crate::profile::wear_ops::worn_area;
+use crate::profile::ProfilePoint;
 use crate::profile::{ProfileKind, MM};
 use crate::report::output::OutputDir;
 use crate::report::plot::{render, Line, LineFigure, LinePanel};
@@ -415,8 +416,8 @@ fn write_replay(
                 "{},{amount},{i},{:.6},{:.6},{:.6}",
                 snap.step,
                 s / MM,
-                p.x / MM,
-                p.y / MM
+                p.y_m() / MM,
+                p.z_m() / MM
             );
         }
     }

@@ -54,7 +54,7 @@ use serde::{Deserialize, Serialize};
 use super::error::{finite, in_range, positive, ContactError, Side};
 use super::hertz::RelativeCurvature;
 use crate::profile::standard::RailInclination;
-use crate::profile::{Profile, ProfileKind};
+use crate::profile::{Profile, ProfileKind, ProfilePoint};
 
 /// Most contact points kept per wheel.
 pub const MAX_POINTS_PER_WHEEL: usize = 3;
@@ -981,7 +981,7 @@ fn accepted_minima(gaps: &[(usize, f64, f64)], options: &GeometryOptions) -> Vec
 /// Lateral coordinate of the gauge point: the most gauge-side crossing of the head `depth`
 /// below its highest point.
 pub fn gauge_point_y(rail: &Profile, depth: f64) -> Result<f64, ContactError> {
-    let top = rail.points()[rail.extreme_point_index()].y;
+    let top = rail.points()[rail.extreme_point_index()].z_m();
     rail.crossings_at_z(top - depth)
         .into_iter()
         .map(|s| rail.point_at(s).x)

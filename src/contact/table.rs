@@ -28,7 +28,7 @@ use super::geometry::{
 };
 use super::hertz::RelativeCurvature;
 use crate::profile::standard::RailInclination;
-use crate::profile::Profile;
+use crate::profile::{Profile, ProfilePoint};
 
 /// Two points on the same wheel at neighbouring nodes farther apart than this on the wheel
 /// profile (m) are different contacts (a jump), not the same point moving: 1 mm is 10 table
@@ -48,8 +48,8 @@ impl ProfileId {
         let mut h = std::collections::hash_map::DefaultHasher::new();
         profile.kind().hash(&mut h);
         for p in profile.points() {
-            p.x.to_bits().hash(&mut h);
-            p.y.to_bits().hash(&mut h);
+            p.y_m().to_bits().hash(&mut h);
+            p.z_m().to_bits().hash(&mut h);
         }
         ProfileId(h.finish())
     }

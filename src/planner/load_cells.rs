@@ -103,7 +103,24 @@ pub(super) struct RailLayout {
 /// and the index of each (vehicle type, class) among them.
 pub(super) struct RailWheelSets {
     pub sets: Vec<(usize, Vec<Profile>)>,
-    pub of_class: HashMap<(usize, usize), usize>,
+    pub of_class: HashMap<TypeClass, usize>,
+}
+
+/// A wheel class on a vehicle type (indices into the fleet's vehicle types and wheel
+/// classes).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub(super) struct TypeClass {
+    pub vehicle_type: usize,
+    pub class: usize,
+}
+
+impl TypeClass {
+    fn of(vehicle_type: usize, class: usize) -> Self {
+        TypeClass {
+            vehicle_type,
+            class,
+        }
+    }
 }
 
 /// The rails of profile files `paths` (left, right of travel) at gauge `gauge_m`, with the
@@ -181,13 +198,14 @@ pub(super) fn rail_wheel_sets(
     for o in &fleet.other_traffic {
         let vt = &fleet.vehicle_types[o.vehicle_type];
         for (j, p) in o.class_probabilities.iter().enumerate() {
-            if *p <= 0.0 || out.of_class.contains_key(&(o.vehicle_type, j)) {
+            if *p <= 0.0 || out.of_class.contains_key(&TypeClass::of(o.vehicle_type, j)) {
                 continue;
             }
             let profile = cached(files, &fleet.wheel_classes[j].profile, ProfileKind::Wheel)?;
             out.sets
                 .push((o.vehicle_type, vec![profile; 2 * vt.axles as usize]));
-            out.of_class.insert((o.vehicle_type, j), out.sets.len() - 1);
+            out.of_class
+                .insert(TypeClass::of(o.vehicle_type, j), out.sets.len() - 1);
         }
     }
     Ok(out)
@@ -311,7 +329,7 @@ fn traffic_mix(
     reference: &[VehicleHistory],
     cell: &RailCell,
     vehicle_set: &[usize],
-    class_sets: &HashMap<(usize, usize), usize>,
+    class_sets: &HashMap<TypeClass, usize>,
 ) -> Vec<TrafficShare> {
     let fleet = &scenario.fleet;
     let section = scenario.network.section(cell.section);
@@ -358,7 +376,7 @@ fn traffic_mix(
         let total = uses as f64 * o.runs_per_day * days * f64::from(vt.axles);
         let p = mean_class_probabilities(o, days);
         for (j, pj) in p.iter().enumerate() {
-            if let Some(&set) = class_sets.get(&(o.vehicle_type, j)) {
+            if let Some(&set) = class_sets.get(&TypeClass::of(o.vehicle_type, j)) {
                 out.push(share(o.vehicle_type, set, total * pj));
             }
         }

@@ -11,7 +11,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::profile::Profile;
+use crate::profile::{Profile, ProfilePoint};
 use crate::vehicle::curving::SolveStage;
 
 /// Points of the nominal profile where depths are recorded.
@@ -48,10 +48,10 @@ impl ProfileGrid {
             let p = profile.point_at(s);
             let inward = -profile.normal_at(s);
             grid.s_m.push(s);
-            grid.y_m.push(p.x);
-            grid.z_m.push(p.y);
-            grid.inward_y.push(inward.x);
-            grid.inward_z.push(inward.y);
+            grid.y_m.push(p.y_m());
+            grid.z_m.push(p.z_m());
+            grid.inward_y.push(inward.y_m());
+            grid.inward_z.push(inward.z_m());
         }
         grid
     }

@@ -43,7 +43,7 @@ use crate::planner::quasi_static::{CellLoads, CurveCase};
 use crate::planner::rail_wheels::RailWheelState;
 use crate::planner::record::{ConvergedByStage, ProfileGrid, SeizureWatch, StepCounts};
 use crate::profile::measures::{radius_loss, rail_wear, wheel_measures};
-use crate::profile::{GeometryError, Profile};
+use crate::profile::{GeometryError, Profile, ProfilePoint};
 use crate::progress::{Progress, SharedProgress, Tracing};
 use crate::scenario::planner_settings::{StepDepth, WheelPositions};
 use crate::simulate::PressureDiagnostics;
@@ -1076,7 +1076,7 @@ fn trace_wheel_load(out: &dyn Progress, w: usize, load: &WearLoad, profile: &Pro
         "  wheel {} deepest {:.3} mm at y {:.1} mm over the step",
         w + 1,
         depth * step_m * 1e3,
-        profile.points()[node].x * 1e3
+        profile.points()[node].y_m() * 1e3
     ));
 }
 

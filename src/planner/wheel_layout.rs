@@ -16,7 +16,7 @@ use crate::planner::engine::PlannerError;
 use crate::planner::quasi_static::models_at_payload_states;
 use crate::planner::record::{ProfileGrid, VehicleInfo, WheelClassInfo};
 use crate::profile::io::ProfileCache;
-use crate::profile::{Profile, ProfileKind};
+use crate::profile::{Profile, ProfileKind, ProfilePoint};
 use crate::scenario::Scenario;
 use crate::vehicle::VehicleModel;
 
@@ -178,7 +178,7 @@ fn initial_flange_thickness(
 
 /// Lateral extent of a profile, m.
 fn width_m(p: &Profile) -> f64 {
-    let ys = p.points().iter().map(|q| q.x);
+    let ys = p.points().iter().map(|q| q.y_m());
     let (lo, hi) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| {
         (a.min(y), b.max(y))
     });

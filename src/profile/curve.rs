@@ -18,6 +18,25 @@ pub const MIN_POINTS: usize = 8;
 /// resolution, far above rounding of mm-valued files).
 pub const DUPLICATE_DISTANCE_M: f64 = 1e-7;
 
+/// A profile point's coordinates by their names in the profile frame: the points are
+/// `nalgebra::Vector2` values (for the geometry's vector algebra) whose `x` is the lateral
+/// y and whose `y` is the vertical z. Code outside the geometry reads them by these names.
+pub trait ProfilePoint {
+    /// Lateral coordinate y, m (towards the field side).
+    fn y_m(&self) -> f64;
+    /// Vertical coordinate z, m (up).
+    fn z_m(&self) -> f64;
+}
+
+impl ProfilePoint for Vector2<f64> {
+    fn y_m(&self) -> f64 {
+        self.x
+    }
+    fn z_m(&self) -> f64 {
+        self.y
+    }
+}
+
 /// Whether the material lies above the curve (wheel) or below it (rail).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]

@@ -27,7 +27,7 @@ use nalgebra::Vector2;
 use serde::Serialize;
 
 use super::clean::DATUM_FROM_INNER_FACE_M;
-use super::curve::{Profile, ProfileKind};
+use super::curve::{Profile, ProfileKind, ProfilePoint};
 use super::error::MeasureError;
 use super::wear_ops::{depth_at, worn_area};
 use super::MM;
@@ -161,7 +161,7 @@ pub fn radius_loss(worn: &Profile, reference: &Profile) -> Result<f64, MeasureEr
 
 /// Highest z of a rail profile (m).
 pub fn top_of_rail(p: &Profile) -> f64 {
-    p.points()[p.extreme_point_index()].y
+    p.points()[p.extreme_point_index()].z_m()
 }
 
 /// Gauge-side (most negative y) and field-side crossings of the height `z` (m).

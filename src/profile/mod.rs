@@ -38,7 +38,7 @@ pub mod standard;
 pub mod wear_ops;
 
 pub use clean::CleaningReport;
-pub use curve::{Profile, ProfileKind};
+pub use curve::{Profile, ProfileKind, ProfilePoint};
 pub use error::{GeometryError, MeasureError, ProfileFileError};
 
 /// Metres per millimetre: files and reports speak mm, the library m.

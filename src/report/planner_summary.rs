@@ -429,7 +429,8 @@ fn cache_section(s: &mut String, f: &Forecast) {
         "- 0 stalls accepted: a solve converges below the strict tolerance or fails;\n- {} \
          ({} %) failed from every start (the previous state's equilibrium, the other \
          flanges, the centred vehicle, the profile continuation) and reused their cell's \
-         loads of the previous state;\n- {} wide-curve cells (R ≥ {} m) found no equilibrium and were taken as \
+         loads of the previous state;\n- {} wide-curve cells (R ≥ {} m) found no equilibrium and \
+         were taken as \
          unworn;\n- largest equilibrium residual: {} of the vehicle weight.\n",
         c.reused_solves,
         share(c.reused_solves),

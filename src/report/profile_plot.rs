@@ -7,7 +7,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::plot::{padded_range, render, series_colour, Figure, PlotError, FONT_FAMILY};
-use crate::profile::{Profile, MM};
+use crate::profile::{Profile, ProfilePoint, MM};
 
 /// A profile to draw, with its legend label.
 pub struct LabelledProfile<'a> {
@@ -39,13 +39,13 @@ pub fn plot_profiles(
     let y_range = padded_range(
         profiles
             .iter()
-            .flat_map(|p| p.profile.points().iter().map(|q| q.x / MM)),
+            .flat_map(|p| p.profile.points().iter().map(|q| q.y_m() / MM)),
         0.04,
     );
     let z_range = padded_range(
         profiles
             .iter()
-            .flat_map(|p| p.profile.points().iter().map(|q| q.y / MM)),
+            .flat_map(|p| p.profile.points().iter().map(|q| q.z_m() / MM)),
         0.08,
     );
     let plot_w = (PANEL_WIDTH_PX - 2 * MARGIN_PX) as f64;
@@ -127,7 +127,11 @@ fn draw_profile_panel<DB: DrawingBackend>(
     let lines: Vec<(&str, Vec<(f64, f64)>)> = profiles
         .iter()
         .map(|lp| {
-            let points = lp.profile.points().iter().map(|p| (p.x / MM, p.y / MM));
+            let points = lp
+                .profile
+                .points()
+                .iter()
+                .map(|p| (p.y_m() / MM, p.z_m() / MM));
             (lp.label.as_str(), points.collect())
         })
         .collect();

@@ -14,7 +14,7 @@ use super::tables::{write_tables, ColumnData, Table, TableError};
 use crate::contact::Side;
 use crate::profile::measures::{radius_loss, wheel_measures};
 use crate::profile::wear_ops::worn_area;
-use crate::profile::MM;
+use crate::profile::{ProfilePoint, MM};
 use crate::simulate::{
     growing_seizure_run, rail_wear_series, PreparedCase, PressureDiagnostics, ProviderCall,
     SimulationResult, HIGH_PRESSURE_FACTOR,
@@ -182,8 +182,8 @@ fn profiles_table(name: &str, snapshots: &[Snapshot], amount_column: &str, scale
             amount.push(snap.amount * scale);
             point.push(i as u64);
             s_mm.push(s / MM);
-            y_mm.push(p.x / MM);
-            z_mm.push(p.y / MM);
+            y_mm.push(p.y_m() / MM);
+            z_mm.push(p.z_m() / MM);
         }
     }
     Table::new(format!("profiles_{name}"))

@@ -84,7 +84,8 @@ pub fn study_markdown(header: &StudyHeader, figures: &[IntervalFigures]) -> Stri
     let mut text = format!(
         "# Reprofiling study — {}\n\nScenario file: `{}`; {} samples, seed {}; horizon {} days.\n\
          Wheel life = mean km between turnings × (D₀ − D_scrap) / mean cut.\n\n\
-         | interval km | wheel life km (p05–p95) | turned off cm³/1000 km | P(limit before interval) | wheelsets turned per month (p05–p95) |\n|---|---|---|---|---|\n",
+         | interval km | wheel life km (p05–p95) | turned off cm³/1000 km | P(limit before \
+         interval) | wheelsets turned per month (p05–p95) |\n|---|---|---|---|---|\n",
         header.scenario,
         header.scenario_file.display(),
         header.samples,

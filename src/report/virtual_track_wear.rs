@@ -98,7 +98,8 @@ pub fn wear_check_markdown(report: &WearCheckReport, friction: &[(f64, f64)]) ->
         "Wheel wear by the planner's steady-curving core with each vehicle type's initial wheels \
          (its first vehicle), friction states {}; rates per 1000 km of the traffic mix, straight \
          track included. Pieces and classes with R > 3000 m have no quasi-static wear. Virtual \
-         track: each class half left, half right, on the rails of the network's first section ({}). Per wheel: \
+         track: each class half left, half right, on the rails of the network's first section \
+         ({}). Per wheel: \
          `virtual_track_wear.csv`.\n\n",
         friction
             .iter()
@@ -126,7 +127,8 @@ pub fn wear_check_markdown(report: &WearCheckReport, friction: &[(f64, f64)]) ->
         }
     }
     md.push_str(&format!(
-        "\n{} distinct situations solved per vehicle type and friction state ({} steady-curving solves); \
+        "\n{} distinct situations solved per vehicle type and friction state ({} steady-curving \
+        solves); \
          largest equilibrium residual accepted {:.1e} of the vehicle weight (where Newton stalls \
          near the accepted bound, a solve's loads move by up to a few tenths of a percent with \
          its inputs: read smaller relative errors as agreement).\n",

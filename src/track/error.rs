@@ -65,8 +65,11 @@ pub enum SectionError {
         value: f64,
         max_mm: f64,
     },
-    #[error("element {index} (transition): {key} gives curvature {value_per_km:.6} 1/km but the \
-        {neighbour} element {neighbour_index} ({neighbour_kind}) has {neighbour_per_km:.6} 1/km there; a transition must join its neighbours' curvature")]
+    #[error(
+        "element {index} (transition): {key} gives curvature {value_per_km:.6} 1/km but the \
+        {neighbour} element {neighbour_index} ({neighbour_kind}) has {neighbour_per_km:.6} 1/km \
+        there; a transition must join its neighbours' curvature"
+    )]
     TransitionMismatch {
         index: usize,
         key: &'static str,
@@ -97,8 +100,11 @@ pub enum SectionError {
         next: usize,
         key: &'static str,
     },
-    #[error("cant jumps from {before_mm} mm (element {index}, {kind}) to {after_mm} mm (element \
-        {next}, {next_kind}) (signed: > 0 right rail higher); rails are continuous: put a transition between them")]
+    #[error(
+        "cant jumps from {before_mm} mm (element {index}, {kind}) to {after_mm} mm (element \
+        {next}, {next_kind}) (signed: > 0 right rail higher); rails are continuous: put a \
+        transition between them"
+    )]
     CantJump {
         index: usize,
         kind: &'static str,
@@ -157,7 +163,8 @@ pub enum IrregularityError {
         two steps ({} m, the Nyquist wavelength)", 2.0 * step_m)]
     BandAboveNyquist { min_m: f64, step_m: f64 },
     #[error("length_m = {length_m} m at step_m = {step_m} m gives {samples} samples, more than the \
-        limit of {max} (keep a realisation below ~{} km at this step)", (*max as f64) * step_m / 1000.0)]
+        limit of {max} (keep a realisation below ~{} km at this step)",
+        (*max as f64) * step_m / 1000.0)]
     TooManySamples {
         length_m: f64,
         step_m: f64,

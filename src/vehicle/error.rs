@@ -68,7 +68,8 @@ pub enum VehicleError {
 pub enum DynamicsError {
     #[error(
         "derailment by flange climb at {distance_m:.2} m: wheelset {wheelset} ({name}), {side} \
-            wheel climbed {climb_mm:.1} mm up its flange; Y/Q = {y_over_q:.2} (Nadal limit {nadal_limit:.2})"
+            wheel climbed {climb_mm:.1} mm up its flange; Y/Q = {y_over_q:.2} (Nadal limit \
+            {nadal_limit:.2})"
     )]
     FlangeClimb {
         distance_m: f64,

@@ -153,7 +153,9 @@ pub fn history_csv(records: &[ContactRecord], comment: &str) -> String {
         let _ = writeln!(s, "# {line}");
     }
     s.push_str(
-        "distance_m,speed_mps,wheelset,side,patch,y_wheel_mm,y_rail_mm,contact_angle_rad,rolling_radius_mm,a_mm,b_mm,normal_force_n,creep_long,creep_lat,spin_per_m,fx_n,fy_n,tgamma_n,share\n",
+        "distance_m,speed_mps,wheelset,side,patch,y_wheel_mm,y_rail_mm,contact_angle_rad,\
+         rolling_radius_mm,a_mm,b_mm,normal_force_n,creep_long,creep_lat,spin_per_m,fx_n,fy_n,\
+         tgamma_n,share\n",
     );
     for r in records {
         let side = r
@@ -161,7 +163,8 @@ pub fn history_csv(records: &[ContactRecord], comment: &str) -> String {
             .map_or("?", |s| if s == Side::Left { "left" } else { "right" });
         let _ = writeln!(
             s,
-            "{:.4},{:.6},{},{side},{},{:.5},{:.5},{:.6},{:.5},{:.5},{:.5},{:.3},{:.6e},{:.6e},{:.6e},{:.3},{:.3},{:.4},{:.6}",
+            "{:.4},{:.6},{},{side},{},{:.5},{:.5},{:.6},{:.5},{:.5},{:.5},{:.3},\
+             {:.6e},{:.6e},{:.6e},{:.3},{:.3},{:.4},{:.6}",
             r.distance_m,
             r.speed_mps,
             r.wheelset,

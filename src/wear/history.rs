@@ -40,7 +40,7 @@ use crate::contact::{
     PatchProblem, Side, TractionBound,
 };
 use crate::profile::clean::FileFrame;
-use crate::profile::{Profile, ProfileKind, MM};
+use crate::profile::{Profile, ProfileKind, ProfilePoint, MM};
 
 use super::accumulate::{PlacedPatch, RunAccumulator};
 use super::evolution::{EvolutionError, PairLoads, WearLoadProvider};
@@ -443,9 +443,11 @@ fn contact_arc_length(
     what: &str,
     line: usize,
 ) -> Result<f64, EvolutionError> {
-    let y = frame.from_file_mm(y_file / MM, 0.0).x;
+    let y = frame.from_file_mm(y_file / MM, 0.0).y_m();
     let crossings = profile.crossings_at_y(y);
-    let pick = crossings.into_iter().map(|s| (s, profile.point_at(s).y));
+    let pick = crossings
+        .into_iter()
+        .map(|s| (s, profile.point_at(s).z_m()));
     let best = match profile.kind() {
         ProfileKind::Wheel => pick.min_by(|a, b| a.1.total_cmp(&b.1)),
         ProfileKind::Rail => pick.max_by(|a, b| a.1.total_cmp(&b.1)),

@@ -21,7 +21,7 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use super::clean::{clean_points, CleanError, CleaningReport, FileAxes, FileFrame, WheelOrigin};
-use super::curve::{Profile, ProfileKind};
+use super::curve::{Profile, ProfileKind, ProfilePoint};
 use super::error::ProfileFileError;
 use super::MM;
 
@@ -258,7 +258,7 @@ pub fn to_csv_string(profile: &Profile, comment: &str) -> String {
     }
     out.push_str("y_mm,z_mm\n");
     for p in profile.points() {
-        let _ = writeln!(out, "{:.6},{:.6}", p.x / MM, p.y / MM);
+        let _ = writeln!(out, "{:.6},{:.6}", p.y_m() / MM, p.z_m() / MM);
     }
     out
 }
