@@ -157,8 +157,7 @@ pub(super) fn prepare(
         wheel_classes: classes.classes,
         rails: std::mem::take(&mut rails.rails),
         vehicles: classes.vehicles,
-        sampled_inputs: description::sampled_inputs(scenario),
-        settings: description::settings(scenario, &counts),
+        facts: description::run_facts(scenario, &counts),
     };
     Ok(Prepared {
         layout,

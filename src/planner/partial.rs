@@ -23,7 +23,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::record::{PlanLayout, PlanResult, SampleOutcome, SampleRecord};
+use super::record::{PlanLayout, PlanResult, RunFacts, SampleOutcome, SampleRecord};
 
 /// File name of a shard's partial result inside its output folder.
 pub const PARTIAL_FILE_NAME: &str = "partial.json";
@@ -434,14 +434,14 @@ pub fn layout_difference(a: &PlanLayout, b: &PlanLayout) -> Option<(String, Stri
     .or_else(|| list("rails", &a.rails, &b.rails, |r| r.label.clone()))
     .or_else(|| list("vehicles", &a.vehicles, &b.vehicles, |v| v.id.clone()))
     .or_else(|| {
-        list(
-            "sampled_inputs",
-            &a.sampled_inputs,
-            &b.sampled_inputs,
-            |s| s.clone(),
-        )
+        (a.facts != b.facts).then(|| {
+            let settings = |f: &RunFacts| format!("{} / {} / {}", f.wear_law, f.step, f.smoothing);
+            (
+                "facts".to_string(),
+                format!("{} vs {}", settings(&a.facts), settings(&b.facts)),
+            )
+        })
     })
-    .or_else(|| list("settings", &a.settings, &b.settings, |s| s.0.clone()))
 }
 
 /// Where two lists differ: their lengths, or the first differing element (named by `name`).
@@ -483,8 +483,10 @@ mod tests {
             wheel_classes: vec![],
             rails: vec![],
             vehicles: vec![],
-            sampled_inputs: vec![],
-            settings: vec![("law".into(), "T-gamma".into())],
+            facts: RunFacts {
+                wear_law: "T-gamma".into(),
+                ..Default::default()
+            },
         }
     }
 

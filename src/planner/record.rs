@@ -143,10 +143,62 @@ pub struct PlanLayout {
     pub wheel_classes: Vec<WheelClassInfo>,
     pub rails: Vec<RailInfo>,
     pub vehicles: Vec<VehicleInfo>,
-    /// What is sampled, one line each, for the summary.
-    pub sampled_inputs: Vec<String>,
-    /// Settings worth stating in the summary (law, step, friction collective, …).
-    pub settings: Vec<(String, String)>,
+    /// What the summary states of the run's inputs and settings (the report words it).
+    pub facts: RunFacts,
+}
+
+/// The run's inputs and settings as facts, for the summary's "What was sampled" and
+/// "Settings" ([`crate::planner::description`] gathers them; `report` words them). They
+/// travel with the layout into the shards' partial files, so a merge states them without
+/// the scenario.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct RunFacts {
+    /// The friction collective: (μ, probability).
+    pub friction: Vec<(f64, f64)>,
+    /// μ of the same states on rails of friction class "lubricated", when the network has
+    /// any.
+    pub lubricated_friction: Option<Vec<f64>>,
+    /// Log standard deviation of the per-sample wear-coefficient factor.
+    pub wear_log_sd: f64,
+    /// The wear law, the step strategy and the smoothing as the scenario resolved them, in
+    /// their debug form.
+    pub wear_law: String,
+    pub step: String,
+    pub smoothing: String,
+    /// Steps sized on the smoothed depth (else on the raw one).
+    pub step_depth_smoothed: bool,
+    pub wheel_nodes: usize,
+    pub rail_nodes: usize,
+    pub grid_points: usize,
+    /// One profile per vehicle under its wheels' mean load (else each position its own).
+    pub vehicle_mean_positions: bool,
+    /// A wheelset's contact table is rebuilt after this many step depth limits of wear.
+    pub geometry_refresh_fraction: f64,
+    /// Per vehicle type: (id, wheel cells).
+    pub wheel_cells: Vec<(String, usize)>,
+    /// Wheel cells binned by the virtual track's classes (else by curve band).
+    pub cells_on_virtual_track: bool,
+    /// Distinct rail curves that are curved.
+    pub curved_rail_curves: usize,
+    /// Time-domain loads (`None`: quasi-static).
+    pub time_domain: Option<TimeDomainFacts>,
+    /// Payload states per load cell.
+    pub payload_states: usize,
+    /// Per vehicle type: (id, its payload states as (kg, probability)).
+    pub payloads: Vec<(String, Vec<(f64, f64)>)>,
+    /// Wheel states of the own fleet the rails run against.
+    pub rail_wheel_states: usize,
+}
+
+/// The time-domain run of a load cell (m) and its irregularity realisations.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct TimeDomainFacts {
+    pub lead_in_m: f64,
+    pub transition_m: f64,
+    pub settle_m: f64,
+    pub window_m: f64,
+    pub sample_step_m: f64,
+    pub realisations: u32,
 }
 
 /// The stochastic inputs drawn for one sample.

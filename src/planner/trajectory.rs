@@ -203,28 +203,88 @@ impl TrajectoryEnd {
     }
 }
 
-/// The wheels of one vehicle type under one friction state.
+/// A wear trajectory: the states of a vehicle type's wheels over distance run, or of a
+/// curve's rail pair over axle passages, under one friction state — extended on demand, one
+/// step at a time. What the two share (the states, the stop, the solves' memory, the step
+/// settings and the observer) is here; what differs (whose loads, which profiles) is its
+/// kind `K` ([`WheelKind`], [`RailKind`]).
 #[derive(Debug)]
-pub struct WheelTrajectory<'a> {
+pub struct Trajectory<K: TrajectoryKind> {
+    kind: K,
+    settings: StepSettings,
+    pub steps: Vec<K::Step>,
+    /// Why it cannot go on, once it cannot (`None`: it can be extended).
+    stop: Option<TrajectoryEnd>,
+    memory: SolveMemory,
+    /// Who is told of the developer traces, and which it asked for (read once).
+    observer: SharedProgress,
+    tracing: Tracing,
+}
+
+/// What makes a trajectory a wheel or a rail one: its states, their position, and how the
+/// next state is found.
+pub trait TrajectoryKind: Sized {
+    type Step: std::fmt::Debug;
+    /// The position of a state: distance run (m) or axle passages.
+    fn position(step: &Self::Step) -> f64;
+    /// One more state of `t` (or its stop set to [`TrajectoryEnd::Stationary`]).
+    fn advance(t: &mut Trajectory<Self>) -> Result<(), String>;
+}
+
+impl<K: TrajectoryKind> Trajectory<K> {
+    /// Adds states one step at a time until the last one reaches `target` (the kind's
+    /// position) or the trajectory stops; the stop is kept, so a later extension returns it
+    /// at once.
+    pub fn extend_to(&mut self, target: f64) -> TrajectoryEnd {
+        while self.stop.is_none() && K::position(self.steps.last().expect("never empty")) < target {
+            if self.steps.len() > MAX_STEPS {
+                self.stop = Some(TrajectoryEnd::StepCap);
+                break;
+            }
+            if let Err(e) = K::advance(self) {
+                self.stop = Some(TrajectoryEnd::Failed(TrajectoryError(e)));
+            }
+        }
+        self.stop.clone().unwrap_or(TrajectoryEnd::Reached)
+    }
+
+    /// Why it cannot be extended, once it cannot.
+    pub fn stop(&self) -> Option<&TrajectoryEnd> {
+        self.stop.as_ref()
+    }
+}
+
+/// The wheels of one vehicle type under one friction state.
+pub type WheelTrajectory<'a> = Trajectory<WheelKind<'a>>;
+
+/// The rails of one representative curve under one friction state.
+pub type RailTrajectory<'a> = Trajectory<RailKind<'a>>;
+
+/// A wheel trajectory's own part: the vehicle's core and load cells, the wheels' grids and
+/// initial profiles, the contact geometry in use.
+#[derive(Debug)]
+pub struct WheelKind<'a> {
     core: LoadCore<'a>,
     cells: Vec<WeightedCell>,
     grids: Vec<ProfileGrid>,
     initial: Vec<Profile>,
-    settings: StepSettings,
-    pub steps: Vec<WheelStep>,
     /// Per wheel: the profile its wheelset's contact table was built on, and the largest depth
     /// removed from the wheel since (sum of its steps' peak depths, m).
     geometry: Vec<Profile>,
     drift_m: Vec<f64>,
-    /// Why it cannot go on, once it cannot (`None`: it can be extended).
-    stop: Option<TrajectoryEnd>,
-    memory: SolveMemory,
     /// `RAILWEAR_TRACE`: per cell of the last evaluation, its radius, its share-weighted
     /// wheel wear (sum of depths per metre) and its equilibrium positions.
     traced_cells: Vec<TracedCell>,
-    /// Who is told of the developer traces, and which it asked for (read once).
-    observer: SharedProgress,
-    tracing: Tracing,
+}
+
+impl TrajectoryKind for WheelKind<'_> {
+    type Step = WheelStep;
+    fn position(step: &WheelStep) -> f64 {
+        step.distance_m
+    }
+    fn advance(t: &mut Trajectory<Self>) -> Result<(), String> {
+        t.advance()
+    }
 }
 
 /// What `RAILWEAR_TRACE` keeps of a cell's evaluation.
@@ -365,55 +425,6 @@ struct CellTally {
     /// the core's cache, which the wheel trajectory then drops).
     continuations_tried: u64,
 }
-
-/// The stepping wheel and rail trajectories share: states are added one step at a time
-/// until the last one reaches a target position (distance run, axle passages) or the
-/// trajectory stops; the stop is kept, so a later extension returns it at once.
-trait Stepwise {
-    /// The position of the last state.
-    fn reached(&self) -> f64;
-    fn step_count(&self) -> usize;
-    fn stop_slot(&mut self) -> &mut Option<TrajectoryEnd>;
-    /// One more state (or the stop set to [`TrajectoryEnd::Stationary`]).
-    fn step_once(&mut self) -> Result<(), String>;
-
-    fn extend_until(&mut self, target: f64) -> TrajectoryEnd {
-        while self.stop_slot().is_none() && self.reached() < target {
-            if self.step_count() > MAX_STEPS {
-                *self.stop_slot() = Some(TrajectoryEnd::StepCap);
-                break;
-            }
-            if let Err(e) = self.step_once() {
-                *self.stop_slot() = Some(TrajectoryEnd::Failed(TrajectoryError(e)));
-            }
-        }
-        self.stop_slot().clone().unwrap_or(TrajectoryEnd::Reached)
-    }
-}
-
-/// Both trajectories keep their states in `steps` (positions in the field given) and their
-/// stop in `stop`, and add a state with `advance`.
-macro_rules! stepwise_over {
-    ($trajectory:ident, $position:ident) => {
-        impl Stepwise for $trajectory<'_> {
-            fn reached(&self) -> f64 {
-                self.steps.last().expect("never empty").$position
-            }
-            fn step_count(&self) -> usize {
-                self.steps.len()
-            }
-            fn stop_slot(&mut self) -> &mut Option<TrajectoryEnd> {
-                &mut self.stop
-            }
-            fn step_once(&mut self) -> Result<(), String> {
-                self.advance()
-            }
-        }
-    };
-}
-
-stepwise_over!(WheelTrajectory, distance_m);
-stepwise_over!(RailTrajectory, passages);
 
 /// What a trajectory, wheel or rail, keeps of its cells' solves from state to state: each
 /// cell's last good loads and the geometry it converged on, the tally of what the solves
@@ -684,18 +695,20 @@ impl<'a> WheelTrajectory<'a> {
             depths,
             measures,
         };
-        Ok(Self {
-            core,
-            cells,
-            grids,
-            initial,
+        Ok(Trajectory {
+            kind: WheelKind {
+                core,
+                cells,
+                grids,
+                initial,
+                geometry,
+                drift_m,
+                traced_cells: Vec::new(),
+            },
             settings,
             steps: vec![first],
-            geometry,
-            drift_m,
             stop: None,
             memory: SolveMemory::with_cells(cells_count),
-            traced_cells: Vec::new(),
             tracing: observer.tracing(),
             observer,
         })
@@ -706,13 +719,13 @@ impl<'a> WheelTrajectory<'a> {
         let mut total: Option<Vec<WearLoad>> = None;
         let continuations_before = self.memory.tally.continuations_tried;
         self.memory.last_pressure = PressureDiagnostics::default();
-        for (c, cell) in self.cells.iter().enumerate() {
+        for (c, cell) in self.kind.cells.iter().enumerate() {
             self.memory.evaluations += 1;
             let loads = cell_loads(
-                &mut self.core,
+                &mut self.kind.core,
                 WheelProfiles {
                     current: wheels,
-                    geometry: &self.geometry,
+                    geometry: &self.kind.geometry,
                 },
                 &cell.rails,
                 &cell.case,
@@ -724,8 +737,8 @@ impl<'a> WheelTrajectory<'a> {
                 &mut self.memory.tally,
             )?;
             if self.tracing.steps {
-                self.traced_cells.truncate(c);
-                self.traced_cells.push(TracedCell {
+                self.kind.traced_cells.truncate(c);
+                self.kind.traced_cells.push(TracedCell {
                     radius_m: cell.case.radius_m,
                     wear: cell.share * loads.wheels.iter().flat_map(|l| &l.depth).sum::<f64>(),
                     positions: loads.warm.as_ref().map(|w| w.positions.clone()),
@@ -749,8 +762,8 @@ impl<'a> WheelTrajectory<'a> {
         }
         if self.memory.tally.continuations_tried != continuations_before {
             // Drop the intermediate profiles' tables of the continuations.
-            let ids: Vec<ProfileId> = self.geometry.iter().map(ProfileId::of).collect();
-            self.core.retain_tables(&ids);
+            let ids: Vec<ProfileId> = self.kind.geometry.iter().map(ProfileId::of).collect();
+            self.kind.core.retain_tables(&ids);
         }
         let total = total.ok_or_else(|| "no load cells".to_string())?;
         Ok(match self.settings.wheel_positions {
@@ -759,18 +772,10 @@ impl<'a> WheelTrajectory<'a> {
         })
     }
 
-    /// Extends the trajectory until it covers reference distance `target_m` (or fails).
-    pub fn extend_to(&mut self, target_m: f64) -> TrajectoryEnd {
-        Stepwise::extend_until(self, target_m)
-    }
-
-    /// Why it cannot be extended, once it cannot.
-    pub fn stop(&self) -> Option<&TrajectoryEnd> {
-        self.stop.as_ref()
-    }
-
+    /// One more state: the loads of the last one, a step sized on them (Euler or controlled),
+    /// the updated profiles and their measures; stationary when nothing wears.
     fn advance(&mut self) -> Result<(), String> {
-        if self.cells.is_empty() {
+        if self.kind.cells.is_empty() {
             self.stop = Some(TrajectoryEnd::Stationary);
             return Ok(());
         }
@@ -807,8 +812,9 @@ impl<'a> WheelTrajectory<'a> {
             measures: Vec::with_capacity(loads.len()),
         };
         for (w, profile) in profiles.into_iter().enumerate() {
-            next.depths.push(self.grids[w].depths_of(&profile));
-            next.measures.push(wheel_state(&profile, &self.initial[w])?);
+            next.depths.push(self.kind.grids[w].depths_of(&profile));
+            next.measures
+                .push(wheel_state(&profile, &self.kind.initial[w])?);
             next.profiles.push(profile);
         }
         if self.tracing.steps {
@@ -820,7 +826,7 @@ impl<'a> WheelTrajectory<'a> {
                  worst wheel Sd {:.2} mm, Sh {:.2} mm, qR {:.2} mm",
                 self.steps.len(),
                 next.distance_m / 1e3,
-                self.cells.len(),
+                self.kind.cells.len(),
                 self.memory.evaluations,
                 self.memory.tally.reused,
                 next.measures
@@ -881,7 +887,7 @@ impl<'a> WheelTrajectory<'a> {
             let (half_m, mid) = self.update_wheels(start, loads, 0.5 * step_m)?;
             step_m = 2.0 * half_m;
             self.use_geometry(&mid);
-            let start_cells = std::mem::take(&mut self.traced_cells);
+            let start_cells = std::mem::take(&mut self.kind.traced_cells);
             let mid_loads = self.loads_at(&mid)?;
             let (taken_m, next) = self.update_wheels(start, &mid_loads, step_m)?;
             let (_, euler) = self.update_wheels(start, loads, taken_m)?;
@@ -895,12 +901,12 @@ impl<'a> WheelTrajectory<'a> {
                     &euler,
                     &next,
                 );
-                trace_cell_changes(&*self.observer, &start_cells, &self.traced_cells);
+                trace_cell_changes(&*self.observer, &start_cells, &self.kind.traced_cells);
                 if self.tracing.path {
                     self.trace_wear_path(start, loads, taken_m, &start_cells)?;
                 }
             }
-            self.traced_cells = start_cells;
+            self.kind.traced_cells = start_cells;
             match self
                 .memory
                 .stepping
@@ -933,7 +939,7 @@ impl<'a> WheelTrajectory<'a> {
             let (_, state) = self.update_wheels(start, loads, fraction * step_m)?;
             self.use_geometry(&state);
             self.loads_at(&state)?;
-            for (row, cell) in rows.iter_mut().zip(&self.traced_cells) {
+            for (row, cell) in rows.iter_mut().zip(&self.kind.traced_cells) {
                 row.push(cell.wear);
             }
         }
@@ -948,13 +954,13 @@ impl<'a> WheelTrajectory<'a> {
     /// Contact tables built on `profiles` for every wheelset (those of other profiles are
     /// dropped), the drift reset.
     fn use_geometry(&mut self, profiles: &[Profile]) {
-        if self.geometry.as_slice() == profiles {
+        if self.kind.geometry.as_slice() == profiles {
             return;
         }
-        self.geometry = profiles.to_vec();
-        self.drift_m.iter_mut().for_each(|d| *d = 0.0);
-        let ids: Vec<ProfileId> = self.geometry.iter().map(ProfileId::of).collect();
-        self.core.retain_tables(&ids);
+        self.kind.geometry = profiles.to_vec();
+        self.kind.drift_m.iter_mut().for_each(|d| *d = 0.0);
+        let ids: Vec<ProfileId> = self.kind.geometry.iter().map(ProfileId::of).collect();
+        self.kind.core.retain_tables(&ids);
     }
 
     /// Adds the step's peak depths to each wheel's drift and moves the geometry of every
@@ -967,7 +973,7 @@ impl<'a> WheelTrajectory<'a> {
             .step
             .wheel_depth_limit_m()
             .map_or(0.0, |d| GEOMETRY_REFRESH_FRACTION * d);
-        for (drift, load) in self.drift_m.iter_mut().zip(loads) {
+        for (drift, load) in self.kind.drift_m.iter_mut().zip(loads) {
             *drift += load.max_depth() * step_m;
         }
         // Fleet order: wheels 2a and 2a + 1 are the two wheels of axle a.
@@ -977,17 +983,17 @@ impl<'a> WheelTrajectory<'a> {
             // The wheel that sized the step has moved by the limit up to rounding
             // (limit / depth × depth): it is refreshed.
             let due = |d: f64| d >= limit_m * (1.0 - 1e-9);
-            if self.drift_m[wheels.clone()].iter().any(|&d| due(d)) {
+            if self.kind.drift_m[wheels.clone()].iter().any(|&d| due(d)) {
                 for w in wheels {
-                    self.geometry[w] = current[w].clone();
-                    self.drift_m[w] = 0.0;
+                    self.kind.geometry[w] = current[w].clone();
+                    self.kind.drift_m[w] = 0.0;
                 }
                 refreshed = true;
             }
         }
         if refreshed {
-            let ids: Vec<ProfileId> = self.geometry.iter().map(ProfileId::of).collect();
-            self.core.retain_tables(&ids);
+            let ids: Vec<ProfileId> = self.kind.geometry.iter().map(ProfileId::of).collect();
+            self.kind.core.retain_tables(&ids);
         }
     }
 
@@ -1007,7 +1013,7 @@ impl<'a> WheelTrajectory<'a> {
     /// What its steady-curving solves did.
     pub fn counts(&self) -> SolveCounts {
         self.memory
-            .counts(self.core.worst_residual(), self.core.converged())
+            .counts(self.kind.core.worst_residual(), self.kind.core.converged())
     }
 
     /// Measures only (no depth vector): the daily limit check.
@@ -1198,20 +1204,24 @@ pub struct RailTraffic<'a> {
     pub axle_share: f64,
 }
 
-/// The rails of one representative curve under one friction state.
+/// A rail trajectory's own part: the traffic that wears the curve, the rails' grids and
+/// initial profiles, the gauge.
 #[derive(Debug)]
-pub struct RailTrajectory<'a> {
+pub struct RailKind<'a> {
     traffic: Vec<RailTraffic<'a>>,
     grids: [ProfileGrid; 2],
     initial: [Profile; 2],
     gauge_m: f64,
-    settings: StepSettings,
-    pub steps: Vec<RailStep>,
-    /// Why it cannot go on, once it cannot (`None`: it can be extended).
-    stop: Option<TrajectoryEnd>,
-    memory: SolveMemory,
-    observer: SharedProgress,
-    tracing: Tracing,
+}
+
+impl TrajectoryKind for RailKind<'_> {
+    type Step = RailStep;
+    fn position(step: &RailStep) -> f64 {
+        step.passages
+    }
+    fn advance(t: &mut Trajectory<Self>) -> Result<(), String> {
+        t.advance()
+    }
 }
 
 fn rail_state(profile: &Profile, initial: &Profile) -> Result<RailState, String> {
@@ -1247,11 +1257,13 @@ impl<'a> RailTrajectory<'a> {
             depths: [vec![0.0; grids[0].len()], vec![0.0; grids[1].len()]],
             measures: [RailState::default(); 2],
         };
-        Ok(Self {
-            traffic,
-            grids,
-            initial,
-            gauge_m,
+        Ok(Trajectory {
+            kind: RailKind {
+                traffic,
+                grids,
+                initial,
+                gauge_m,
+            },
             settings,
             steps: vec![first],
             stop: None,
@@ -1270,13 +1282,13 @@ impl<'a> RailTrajectory<'a> {
     ) -> Result<Option<[WearLoad; 2]>, String> {
         let rails = Rails {
             profiles: profiles.clone(),
-            gauge_m: self.gauge_m,
+            gauge_m: self.kind.gauge_m,
             inclination: Rails::standard().inclination,
         };
         let mut total: Option<[WearLoad; 2]> = None;
         let mut slot = 0;
         self.memory.last_pressure = PressureDiagnostics::default();
-        for t in &mut self.traffic {
+        for t in &mut self.kind.traffic {
             let RailTraffic {
                 core,
                 wheel_states,
@@ -1334,10 +1346,6 @@ impl<'a> RailTrajectory<'a> {
         Ok(total)
     }
 
-    pub fn extend_to(&mut self, target: f64) -> TrajectoryEnd {
-        Stepwise::extend_until(self, target)
-    }
-
     fn advance(&mut self) -> Result<(), String> {
         let start = self.steps.last().expect("never empty").profiles.clone();
         let loads = self.loads_at(&start)?;
@@ -1370,12 +1378,12 @@ impl<'a> RailTrajectory<'a> {
             .try_into()
             .map_err(|_| "a rail update returned other than two rails".to_string())?;
         let depths = [
-            self.grids[0].depths_of(&profiles[0]),
-            self.grids[1].depths_of(&profiles[1]),
+            self.kind.grids[0].depths_of(&profiles[0]),
+            self.kind.grids[1].depths_of(&profiles[1]),
         ];
         let measures = [
-            rail_state(&profiles[0], &self.initial[0])?,
-            rail_state(&profiles[1], &self.initial[1])?,
+            rail_state(&profiles[0], &self.kind.initial[0])?,
+            rail_state(&profiles[1], &self.kind.initial[1])?,
         ];
         let passages = last.passages + step;
         if self.tracing.steps {
@@ -1397,7 +1405,7 @@ impl<'a> RailTrajectory<'a> {
 
     /// Drops the traffic's contact tables (built on rails that just changed).
     fn clear_tables(&mut self) {
-        for t in &mut self.traffic {
+        for t in &mut self.kind.traffic {
             t.core.clear_tables();
         }
     }
@@ -1461,11 +1469,13 @@ impl<'a> RailTrajectory<'a> {
     /// What its steady-curving solves did.
     pub fn counts(&self) -> SolveCounts {
         let worst_residual = self
+            .kind
             .traffic
             .iter()
             .map(|t| t.core.worst_residual())
             .fold(0.0, f64::max);
         let converged = self
+            .kind
             .traffic
             .iter()
             .fold(ConvergedByStage::default(), |a, t| {

@@ -162,16 +162,17 @@ fn samples_section(s: &mut String, result: &PlanResult, f: &Forecast) {
 fn inputs_section(s: &mut String, f: &Forecast) {
     let l = &f.layout;
     let _ = writeln!(s, "## What was sampled\n");
-    if l.sampled_inputs.is_empty() {
+    let sampled = super::run_description::sampled_inputs(&l.facts);
+    if sampled.is_empty() {
         let _ = writeln!(s, "Nothing (every sample has the same inputs).");
     }
-    for line in &l.sampled_inputs {
+    for line in &sampled {
         let _ = writeln!(s, "- {line}");
     }
     let _ = writeln!(s, "\n## Settings\n");
     let _ = writeln!(s, "| setting | value |");
     let _ = writeln!(s, "|---|---|");
-    for (k, v) in &l.settings {
+    for (k, v) in &super::run_description::settings(&l.facts) {
         let _ = writeln!(s, "| {} | {} |", cell(k), cell(v));
     }
     let _ = writeln!(s);

@@ -9,9 +9,9 @@ use railwear::planner::aggregate::{Forecast, DAYS_PER_MONTH};
 use railwear::planner::partial::{read_partial, write_partial, PARTIAL_FILE_NAME};
 use railwear::planner::record::{
     CacheStats, ConvergedByStage, PlanLayout, PlanResult, ProfileGrid, RailInfo, RailMeasureRow,
-    RailObservation, SampleFailure, SampleOutcome, SampleOutput, SampleRecord, SampledInputs,
-    SeizureWatch, StepCounts, TimeToLimitRow, TurningRow, VehicleInfo, WheelClassInfo,
-    WheelMeasureRow, WheelObservation,
+    RailObservation, RunFacts, SampleFailure, SampleOutcome, SampleOutput, SampleRecord,
+    SampledInputs, SeizureWatch, StepCounts, TimeToLimitRow, TurningRow, VehicleInfo,
+    WheelClassInfo, WheelMeasureRow, WheelObservation,
 };
 use railwear::planner::step_check::{MeasurePair, StepCheck};
 use railwear::planner::{merge_results, MergeError, Shard};
@@ -78,8 +78,11 @@ fn layout() -> PlanLayout {
                 initial_diameter_m: if v == 2 { 0.80 } else { 0.85 },
             })
             .collect(),
-        sampled_inputs: vec!["friction: μ 0.10 / 0.15 / 0.20 with weights 1/6, 2/3, 1/6".into()],
-        settings: vec![("wear law".into(), "T-gamma".into())],
+        facts: RunFacts {
+            friction: vec![(0.10, 1.0 / 6.0), (0.15, 2.0 / 3.0), (0.20, 1.0 / 6.0)],
+            wear_law: "T-gamma".into(),
+            ..Default::default()
+        },
     }
 }
 
