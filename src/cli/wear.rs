@@ -404,13 +404,7 @@ fn write_replay(
         } else {
             snap.amount
         };
-        for (i, (p, s)) in snap
-            .profile
-            .points()
-            .iter()
-            .zip(snap.profile.arc_length())
-            .enumerate()
-        {
+        for (i, (p, s)) in snap.profile.points_with_arc_length().enumerate() {
             let _ = writeln!(
                 profiles,
                 "{},{amount},{i},{:.6},{:.6},{:.6}",

@@ -125,6 +125,11 @@ impl Profile {
         &self.arc_length
     }
 
+    /// The points with their arc length, in order: (point, s in m).
+    pub fn points_with_arc_length(&self) -> impl Iterator<Item = (&Vector2<f64>, &f64)> {
+        self.points.iter().zip(&self.arc_length)
+    }
+
     /// Total arc length (m).
     pub fn total_length(&self) -> f64 {
         *self.arc_length.last().unwrap_or(&0.0)

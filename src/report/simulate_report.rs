@@ -171,13 +171,7 @@ fn profiles_table(name: &str, snapshots: &[Snapshot], amount_column: &str, scale
         Vec::new(),
     );
     for snap in snapshots {
-        for (i, (p, s)) in snap
-            .profile
-            .points()
-            .iter()
-            .zip(snap.profile.arc_length())
-            .enumerate()
-        {
+        for (i, (p, s)) in snap.profile.points_with_arc_length().enumerate() {
             step.push(snap.step as u64);
             amount.push(snap.amount * scale);
             point.push(i as u64);
