@@ -10,9 +10,10 @@
 use std::sync::Mutex;
 
 use crate::operation::LeadingEnd;
-use crate::planner::engine::{PlannerError, Prepared};
+use crate::planner::error::PlannerError;
 use crate::planner::load_cells::RailSpec;
 use crate::planner::load_core::LoadCore;
+use crate::planner::prepare::Prepared;
 use crate::planner::quasi_static::{CurveCase, QuasiStaticCore};
 use crate::planner::rail_wheels::{states_of_all, RailWheelState, WheelLife, WheelStates};
 use crate::planner::sample::Trajectories;

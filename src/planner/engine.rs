@@ -1,5 +1,6 @@
 //! The planner run: from a loaded scenario to a [`PlanResult`]. This file keeps the run;
-//! each stage before it has its own:
+//! each stage before it has its own ([`crate::planner::prepare`] gathers 1 and 2; errors in
+//! [`crate::planner::error`], options in [`crate::planner::options`]):
 //!
 //! 1. **Layout** ([`crate::planner::wheel_layout`]): the vehicle models at their payload
 //!    states, the initial wheel sets with their grids, the wheel position classes (vehicle
@@ -16,161 +17,21 @@
 //! 4. **Samples** in parallel (rayon, `--threads`), collected in sample order; a sample that
 //!    starts after `--max-minutes` is not run and is listed in `not_run`.
 
-use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use rayon::prelude::*;
 
-use crate::operation::SampleSettings;
 use crate::planner::build::build_trajectories;
-use crate::planner::cells::REFERENCE_SAMPLE;
-use crate::planner::description::{self, CellCounts};
-use crate::planner::load_cells::{
-    rail_layout, rail_wheel_sets, wheel_cell_specs, RailLayout, RailWheelSets, WeightedCellSpec,
-};
+use crate::planner::prepare::prepare;
 use crate::planner::prewarm::prewarm;
 use crate::planner::record::{
-    CacheStats, ConvergedByStage, PlanLayout, PlanResult, ProfileGrid, SampleRecord, SeizureWatch,
-    StepCounts,
+    CacheStats, ConvergedByStage, PlanResult, SampleRecord, SeizureWatch, StepCounts,
 };
 use crate::planner::sample::{draw_load_state, run_sample, SampleContext, Trajectories};
-use crate::planner::shard::Shard;
-use crate::planner::wheel_layout::{
-    set_grids, start_sets, vehicle_models, wheel_classes, StartSets, VehicleModels,
-};
-use crate::profile::io::ProfileCache;
-use crate::progress::SharedProgress;
 use crate::scenario::Scenario;
 
-fn input_text(file: &Path, message: &str) -> String {
-    let name = file.display().to_string();
-    if message.starts_with(&name) {
-        message.to_string()
-    } else {
-        format!("{name}: {message}")
-    }
-}
-
-/// How to run a plan.
-#[derive(Debug, Clone)]
-pub struct PlanOptions {
-    pub samples: u32,
-    pub seed: u64,
-    /// Worker threads (`None`: rayon's default, one per core).
-    pub threads: Option<usize>,
-    pub shard: Shard,
-    pub max_minutes: Option<f64>,
-    /// Told of each sample done and of the reference trajectories' extension.
-    pub progress: SharedProgress,
-}
-
-/// A plan that cannot start.
-#[derive(Debug, thiserror::Error)]
-pub enum PlannerError {
-    #[error("{}", input_text(.file, .message))]
-    Input { file: PathBuf, message: String },
-    #[error(
-        "the scenario has no vehicles simulated wheel by wheel (fleet.vehicle_series): nothing \
-        to forecast"
-    )]
-    NoVehicles,
-    #[error(
-        "vehicle type {vehicle_type}: its model {model} has {model_axles} wheelsets, the fleet \
-        says {fleet_axles} axles"
-    )]
-    AxleMismatch {
-        vehicle_type: String,
-        model: PathBuf,
-        model_axles: usize,
-        fleet_axles: u32,
-    },
-    #[error("reference operation sample: {0}")]
-    Operation(String),
-    #[error("cannot set up the wear trajectories: {0}")]
-    Setup(String),
-    #[error("cannot start {0} worker threads: {1}")]
-    Threads(usize, String),
-}
-
-/// Everything built before the samples run.
-pub(super) struct Prepared {
-    pub(super) layout: PlanLayout,
-    pub(super) vehicles: VehicleModels,
-    pub(super) starts: StartSets,
-    /// Per start set, per wheel: its grid.
-    pub(super) set_grids: Vec<Vec<ProfileGrid>>,
-    /// Per vehicle, per wheel: its wheel position class.
-    pub(super) wheel_class: Vec<Vec<usize>>,
-    /// Per vehicle type: its wheel cells.
-    pub(super) wheel_cells: Vec<Vec<WeightedCellSpec>>,
-    pub(super) rail_wheel_sets: RailWheelSets,
-    pub(super) rails: RailLayout,
-    /// The reference operation sample's histories (cell shares, pre-extension targets).
-    pub(super) reference: Vec<crate::operation::VehicleHistory>,
-}
-
-/// The layout, the load cells and the reference operation of a plan (see the module docs).
-pub(super) fn prepare(
-    scenario: &Scenario,
-    options: &PlanOptions,
-) -> Result<Prepared, PlannerError> {
-    if scenario.fleet.vehicles.is_empty() {
-        return Err(PlannerError::NoVehicles);
-    }
-    let mut files = ProfileCache::new();
-    let vehicles = vehicle_models(scenario)?;
-    let starts = start_sets(scenario, &mut files)?;
-    let set_grids = set_grids(scenario, &starts)?;
-    let classes = wheel_classes(scenario, &starts, &set_grids);
-    let reference = scenario
-        .sample_operation(SampleSettings {
-            seed: options.seed,
-            sample: REFERENCE_SAMPLE,
-            horizon_days: scenario.run.horizon_days,
-        })
-        .map_err(|e| PlannerError::Operation(e.to_string()))?
-        .histories;
-    let wheel_cells = wheel_cell_specs(scenario, &reference, &mut files)?;
-    let rail_wheel_sets = rail_wheel_sets(scenario, &mut files, &starts.sets)?;
-    let mut rails = rail_layout(
-        scenario,
-        &reference,
-        &mut files,
-        &starts.vehicle_set,
-        &rail_wheel_sets,
-    )?;
-    let counts = CellCounts {
-        wheel_cells: wheel_cells.iter().map(Vec::len).collect(),
-        curved_rail_curves: rails
-            .specs
-            .iter()
-            .filter(|s| s.cell.radius_m.is_some())
-            .count(),
-    };
-    let layout = PlanLayout {
-        scenario: scenario.name.clone(),
-        scenario_file: scenario.source.display().to_string(),
-        seed: options.seed,
-        samples: options.samples,
-        horizon_days: scenario.run.horizon_days as f64,
-        snapshot_days: scenario.planner.snapshot_days.clone(),
-        wheel_classes: classes.classes,
-        rails: std::mem::take(&mut rails.rails),
-        vehicles: classes.vehicles,
-        facts: description::run_facts(scenario, &counts),
-    };
-    Ok(Prepared {
-        layout,
-        vehicles,
-        starts,
-        set_grids,
-        wheel_class: classes.wheel_class,
-        wheel_cells,
-        rail_wheel_sets,
-        rails,
-        reference,
-    })
-}
+pub use crate::planner::error::PlannerError;
+pub use crate::planner::options::PlanOptions;
 
 /// Runs the plan's samples of `options.shard`.
 pub fn plan(scenario: &Scenario, options: &PlanOptions) -> Result<PlanResult, PlannerError> {
@@ -332,7 +193,9 @@ mod tests {
     use crate::fleet::{ClassVariation, OtherTraffic};
     use crate::planner::build::{rail_trajectory, step_settings};
     use crate::planner::rail_wheels::{RailWheelState, WheelStates};
+    use crate::planner::shard::Shard;
     use crate::profile::Profile;
+    use std::path::Path;
 
     fn scenario_with_other_traffic() -> Scenario {
         let root = Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -367,19 +230,6 @@ mod tests {
             max_minutes: None,
             progress: Default::default(),
         }
-    }
-
-    #[test]
-    fn an_input_error_names_its_file_once() {
-        let file = Path::new("fleets/vehicles/x.toml");
-        assert_eq!(
-            input_text(file, "fleets/vehicles/x.toml: missing field `name`"),
-            "fleets/vehicles/x.toml: missing field `name`"
-        );
-        assert_eq!(
-            input_text(file, "no carbody mass"),
-            "fleets/vehicles/x.toml: no carbody mass"
-        );
     }
 
     #[test]

@@ -22,7 +22,7 @@ use crate::planner::cells::{
     rail_cells, travel_friction_classes, travel_lubrication, travel_rails, wheel_cells, RailCell,
     RailCurveSide, SectionTrack,
 };
-use crate::planner::engine::PlannerError;
+use crate::planner::error::PlannerError;
 use crate::planner::record::{ProfileGrid, RailInfo};
 use crate::planner::sample::other_traffic_tracks;
 use crate::planner::wheel_layout::{cached, grid_on};

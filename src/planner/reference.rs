@@ -10,7 +10,9 @@
 use std::sync::Mutex;
 
 use crate::planner::build::build_trajectories;
-use crate::planner::engine::{prepare, PlanOptions, PlannerError};
+use crate::planner::error::PlannerError;
+use crate::planner::options::PlanOptions;
+use crate::planner::prepare::prepare;
 use crate::planner::rail_wheels::nearest_step;
 use crate::planner::shard::Shard;
 use crate::planner::trajectory::{WheelState, WheelTrajectory};

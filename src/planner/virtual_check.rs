@@ -65,7 +65,7 @@ use crate::fleet::{Fleet, InitialProfile};
 use crate::network::{Direction, Network, VirtualTrack};
 use crate::operation::LeadingEnd;
 use crate::planner::cells::{travel_rails, STRAIGHT_RADIUS_M};
-use crate::planner::engine::PlannerError;
+use crate::planner::error::PlannerError;
 use crate::planner::load_cells::rails_of;
 use crate::planner::quasi_static::{model_at_mean_payload, CurveCase, QuasiStaticCore};
 use crate::planner::wheel_layout::cached;

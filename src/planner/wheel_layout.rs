@@ -12,7 +12,7 @@
 use std::path::PathBuf;
 
 use crate::fleet::InitialProfile;
-use crate::planner::engine::PlannerError;
+use crate::planner::error::PlannerError;
 use crate::planner::quasi_static::models_at_payload_states;
 use crate::planner::record::{ProfileGrid, VehicleInfo, WheelClassInfo};
 use crate::profile::io::ProfileCache;
