@@ -9,17 +9,14 @@ use clap::{ArgGroup, Args, Subcommand, ValueEnum};
 use super::CliError;
 use crate::contact::{Material, Side, TractionBound};
 use crate::profile::io::{read_profile, ReadOptions, ReadProfile};
-use crate::profile::measures::{radius_loss, rail_wear, wheel_measures};
-use crate::profile::wear_ops::worn_area;
-use crate::profile::ProfilePoint;
-use crate::profile::{ProfileKind, MM};
+use crate::profile::ProfileKind;
 use crate::report::output::OutputDir;
 use crate::report::plot::{render, Line, LineFigure, LinePanel};
-use crate::report::profile_plot::{plot_profiles, LabelledProfile};
+use crate::report::replay_report::write_replay;
 use crate::wear::history::{read_history, HistoryReplay, LocalModel};
 use crate::wear::law::{tgamma_wear_rate, ArchardParams, BrrParams, WearLaw, ZoboryParams};
 use crate::wear::step::StepStrategy;
-use crate::wear::{evolve_rail, evolve_wheel, EvolutionSettings, Smoothing, Snapshot};
+use crate::wear::{evolve_rail, evolve_wheel, EvolutionSettings, Smoothing};
 
 #[derive(Debug, Subcommand)]
 pub enum WearCommand {
@@ -385,160 +382,4 @@ fn replay(a: &ReplayArgs) -> Result<(), CliError> {
     let done = out.commit()?;
     eprintln!("wrote {} ({} steps)", done.display(), snapshots.len() - 1);
     Ok(())
-}
-
-fn write_replay(
-    out: &OutputDir,
-    snapshots: &[Snapshot],
-    kind: ProfileKind,
-) -> Result<(), CliError> {
-    let amount_col = if kind == ProfileKind::Wheel {
-        "km"
-    } else {
-        "axle_passages"
-    };
-    let mut profiles = format!("step,{amount_col},point,s_mm,y_mm,z_mm\n");
-    for snap in snapshots {
-        let amount = if kind == ProfileKind::Wheel {
-            snap.amount / 1e3
-        } else {
-            snap.amount
-        };
-        for (i, (p, s)) in snap.profile.points_with_arc_length().enumerate() {
-            let _ = writeln!(
-                profiles,
-                "{},{amount},{i},{:.6},{:.6},{:.6}",
-                snap.step,
-                s / MM,
-                p.y_m() / MM,
-                p.z_m() / MM
-            );
-        }
-    }
-    out.write("profiles.csv", profiles.as_bytes())?;
-    let (measures, figure) = measures_table(snapshots, kind)?;
-    out.write("measures.csv", measures.as_bytes())?;
-    render(&out.file("measures.svg"), &figure)?;
-    let every = (snapshots.len() / 6).max(1);
-    let chosen: Vec<&Snapshot> = snapshots
-        .iter()
-        .step_by(every)
-        .chain(snapshots.last())
-        .collect();
-    let labelled: Vec<LabelledProfile> = chosen
-        .iter()
-        .map(|s| LabelledProfile {
-            label: format!(
-                "step {} ({:.4} {amount_col})",
-                s.step,
-                if kind == ProfileKind::Wheel {
-                    s.amount / 1e3
-                } else {
-                    s.amount
-                }
-            ),
-            profile: &s.profile,
-        })
-        .collect();
-    plot_profiles(&out.file("profiles.svg"), &labelled, &[])?;
-    Ok(())
-}
-
-fn measures_table(
-    snapshots: &[Snapshot],
-    kind: ProfileKind,
-) -> Result<(String, LineFigure), CliError> {
-    let reference = &snapshots[0].profile;
-    let mut text = String::new();
-    let mut series: Vec<Vec<(f64, f64)>> = vec![Vec::new(); 4];
-    let labels: [&str; 4];
-    let x_desc;
-    if kind == ProfileKind::Wheel {
-        text.push_str(
-            "step,km,flange_height_mm,flange_thickness_mm,qr_mm,radius_loss_mm,worn_area_mm2\n",
-        );
-        labels = ["Sh [mm]", "Sd [mm]", "qR [mm]", "radius loss [mm]"];
-        x_desc = "distance run [km]";
-        for s in snapshots {
-            let m = wheel_measures(&s.profile)
-                .map_err(|e| CliError::User(anyhow!("step {}: {e}", s.step)))?;
-            let loss = radius_loss(&s.profile, reference)
-                .map_err(|e| CliError::User(anyhow!("step {}: {e}", s.step)))?;
-            let area = worn_area(reference, &s.profile) / (MM * MM);
-            let km = s.amount / 1e3;
-            let _ = writeln!(
-                text,
-                "{},{km},{:.6},{:.6},{:.6},{:.6},{:.6}",
-                s.step,
-                m.flange_height / MM,
-                m.flange_thickness / MM,
-                m.qr / MM,
-                loss / MM,
-                area
-            );
-            for (k, v) in [m.flange_height, m.flange_thickness, m.qr, loss]
-                .iter()
-                .enumerate()
-            {
-                series[k].push((km, v / MM));
-            }
-        }
-    } else {
-        text.push_str(
-            "step,axle_passages,vertical_wear_mm,side_wear_mm,wear_45_mm,worn_area_mm2\n",
-        );
-        labels = [
-            "vertical wear [mm]",
-            "side wear [mm]",
-            "45° wear [mm]",
-            "worn area [mm²]",
-        ];
-        x_desc = "axle passages";
-        for s in snapshots {
-            let w = rail_wear(&s.profile, reference)
-                .map_err(|e| CliError::User(anyhow!("step {}: {e}", s.step)))?;
-            let _ = writeln!(
-                text,
-                "{},{},{:.6},{:.6},{:.6},{:.6}",
-                s.step,
-                s.amount,
-                w.vertical_wear / MM,
-                w.side_wear / MM,
-                w.wear_45 / MM,
-                w.worn_area / (MM * MM)
-            );
-            for (k, v) in [
-                w.vertical_wear / MM,
-                w.side_wear / MM,
-                w.wear_45 / MM,
-                w.worn_area / (MM * MM),
-            ]
-            .iter()
-            .enumerate()
-            {
-                series[k].push((s.amount, *v));
-            }
-        }
-    }
-    let panels = series
-        .into_iter()
-        .zip(labels)
-        .map(|(points, label)| LinePanel {
-            x_desc: x_desc.into(),
-            y_desc: label.into(),
-            lines: vec![Line {
-                label: String::new(),
-                points,
-            }],
-        })
-        .collect();
-    Ok((
-        text,
-        LineFigure {
-            title: "measures per step".into(),
-            panels,
-            width: 900,
-            panel_height: 260,
-        },
-    ))
 }

@@ -12,6 +12,7 @@ pub mod planner_summary;
 pub mod planner_tables;
 pub mod plot;
 pub mod profile_plot;
+pub mod replay_report;
 pub mod run_description;
 pub mod simulate_report;
 pub mod study_report;
