@@ -339,7 +339,7 @@ pub struct PlannerSettings {
     /// Payload states per load cell (1: the mean payload).
     pub payload_states: usize,
     /// Wheel states of each own-fleet wheel set that the rails wear against (1: the initial
-    /// wheels only; [`crate::planner::engine`]'s rail traffic).
+    /// wheels only; [`crate::planner::load_cells`]' rail traffic).
     pub rail_wheel_states: usize,
     pub cells: CellSource,
     /// Smoothing of each step's depth before its removal ([`Smoothing`]).
