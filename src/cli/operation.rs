@@ -197,13 +197,12 @@ fn wear_check(
     passes: &[[f64; 2]],
 ) -> Result<WearCheckReport, CliError> {
     let check = WearCheck::new(scenario, vt, passes)?;
-    let bar = indicatif::ProgressBar::new(check.solves() as u64);
-    if let Ok(style) = indicatif::ProgressStyle::with_template(
+    let bar = super::progress::bar(
+        false,
         "{spinner} wear check: steady curving {pos}/{len} [{elapsed_precise} elapsed, ETA {eta}] \
             {wide_bar}",
-    ) {
-        bar.set_style(style);
-    }
+    );
+    bar.set_length(check.solves() as u64);
     let report = check.run(&|| bar.inc(1));
     bar.finish_and_clear();
     Ok(report)

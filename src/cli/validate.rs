@@ -67,16 +67,11 @@ pub fn run(a: &ValidateArgs) -> Result<(), CliError> {
         }
     }
     let out = OutputDir::create(&a.out, a.overwrite)?;
-    let bar = if a.quiet {
-        indicatif::ProgressBar::hidden()
-    } else {
-        indicatif::ProgressBar::new((spec.sites.len() + spec.wheel_sites.len()) as u64).with_style(
-            indicatif::ProgressStyle::with_template(
-                "{bar:30} {pos}/{len} sites [{elapsed_precise}] {msg}",
-            )
-            .expect("a valid progress template"),
-        )
-    };
+    let bar = super::progress::bar(
+        a.quiet,
+        "{bar:30} {pos}/{len} sites [{elapsed_precise}] {msg}",
+    );
+    bar.set_length((spec.sites.len() + spec.wheel_sites.len()) as u64);
     bar.enable_steady_tick(std::time::Duration::from_millis(500));
     let started = std::time::Instant::now();
     let results = run_all(&spec, a.scale, &|name| {

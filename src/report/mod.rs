@@ -15,6 +15,7 @@ pub mod profile_plot;
 pub mod replay_report;
 pub mod run_description;
 pub mod simulate_report;
+pub mod snapshot_measures;
 pub mod study_report;
 pub mod tables;
 pub mod track_plot;

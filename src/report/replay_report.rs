@@ -10,8 +10,8 @@ use std::fmt::Write as _;
 use super::output::{OutputDir, OutputError};
 use super::plot::{render, Line, LineFigure, LinePanel, PlotError};
 use super::profile_plot::{plot_profiles, LabelledProfile};
-use crate::profile::measures::{radius_loss, rail_wear, wheel_measures};
-use crate::profile::wear_ops::worn_area;
+use super::snapshot_measures::{wheel_measure_rows, WHEEL_MEASURE_COLUMNS};
+use crate::profile::measures::rail_wear;
 use crate::profile::{ProfileKind, ProfilePoint, MM};
 use crate::wear::Snapshot;
 
@@ -94,38 +94,22 @@ fn measures_table(
     let labels: [&str; 4];
     let x_desc;
     if kind == ProfileKind::Wheel {
-        text.push_str(
-            "step,km,flange_height_mm,flange_thickness_mm,qr_mm,radius_loss_mm,worn_area_mm2\n",
-        );
+        text.push_str(&format!("step,km,{}\n", WHEEL_MEASURE_COLUMNS.join(",")));
         labels = ["Sh [mm]", "Sd [mm]", "qR [mm]", "radius loss [mm]"];
         x_desc = "distance run [km]";
-        for s in snapshots {
-            let m = wheel_measures(&s.profile).map_err(|e| ReplayReportError::Measure {
-                step: s.step,
-                message: e.to_string(),
-            })?;
-            let loss =
-                radius_loss(&s.profile, reference).map_err(|e| ReplayReportError::Measure {
-                    step: s.step,
-                    message: e.to_string(),
-                })?;
-            let area = worn_area(reference, &s.profile) / (MM * MM);
+        let rows = wheel_measure_rows(snapshots).map_err(|e| ReplayReportError::Measure {
+            step: e.step,
+            message: e.message,
+        })?;
+        for (s, [sh, sd, qr, loss, area]) in snapshots.iter().zip(rows) {
             let km = s.amount / 1e3;
             let _ = writeln!(
                 text,
-                "{},{km},{:.6},{:.6},{:.6},{:.6},{:.6}",
-                s.step,
-                m.flange_height / MM,
-                m.flange_thickness / MM,
-                m.qr / MM,
-                loss / MM,
-                area
+                "{},{km},{sh:.6},{sd:.6},{qr:.6},{loss:.6},{area:.6}",
+                s.step
             );
-            for (k, v) in [m.flange_height, m.flange_thickness, m.qr, loss]
-                .iter()
-                .enumerate()
-            {
-                series[k].push((km, v / MM));
+            for (k, v) in [sh, sd, qr, loss].into_iter().enumerate() {
+                series[k].push((km, v));
             }
         }
     } else {

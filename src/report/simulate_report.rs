@@ -10,10 +10,9 @@ use std::fmt::Write as _;
 use super::output::OutputDir;
 use super::plot::{render, Line, LineFigure, LinePanel, PlotError};
 use super::profile_plot::{plot_profiles, LabelledProfile};
+use super::snapshot_measures::{wheel_measure_rows, WHEEL_MEASURE_COLUMNS};
 use super::tables::{write_tables, ColumnData, Table, TableError};
 use crate::contact::Side;
-use crate::profile::measures::{radius_loss, wheel_measures};
-use crate::profile::wear_ops::worn_area;
 use crate::profile::{ProfilePoint, MM};
 use crate::simulate::{
     growing_seizure_run, rail_wear_series, PreparedCase, PressureDiagnostics, ProviderCall,
@@ -219,35 +218,16 @@ pub fn write_wheel(
     name: &str,
     snapshots: &[Snapshot],
 ) -> Result<(), SimulateReportError> {
-    let reference = &snapshots[0].profile;
-    let columns = [
-        "flange_height_mm",
-        "flange_thickness_mm",
-        "qr_mm",
-        "radius_loss_mm",
-        "worn_area_mm2",
-    ];
+    let columns = WHEEL_MEASURE_COLUMNS;
+    let rows = wheel_measure_rows(snapshots).map_err(|e| SimulateReportError::Measure {
+        step: e.step,
+        message: e.message,
+    })?;
     let mut values: Vec<Vec<f64>> = vec![Vec::new(); columns.len()];
     let (mut steps, mut km) = (Vec::new(), Vec::new());
-    for s in snapshots {
-        let m = wheel_measures(&s.profile).map_err(|e| SimulateReportError::Measure {
-            step: s.step,
-            message: e.to_string(),
-        })?;
-        let loss =
-            radius_loss(&s.profile, reference).map_err(|e| SimulateReportError::Measure {
-                step: s.step,
-                message: e.to_string(),
-            })?;
+    for (s, row) in snapshots.iter().zip(rows) {
         steps.push(s.step as u64);
         km.push(s.amount * 1e-3);
-        let row = [
-            m.flange_height / MM,
-            m.flange_thickness / MM,
-            m.qr / MM,
-            loss / MM,
-            worn_area(reference, &s.profile) / (MM * MM),
-        ];
         for (column, v) in values.iter_mut().zip(row) {
             column.push(v);
         }
