@@ -33,7 +33,6 @@ pub(super) fn run_facts(scenario: &Scenario, counts: &CellCounts) -> RunFacts {
         rail_nodes: p.rail_nodes,
         grid_points: p.grid_points,
         vehicle_mean_positions: matches!(p.wheel_positions, WheelPositions::VehicleMean),
-        geometry_refresh_fraction: crate::planner::trajectory::GEOMETRY_REFRESH_FRACTION,
         wheel_cells: types
             .iter()
             .zip(&counts.wheel_cells)

@@ -172,8 +172,6 @@ pub struct RunFacts {
     pub grid_points: usize,
     /// One profile per vehicle under its wheels' mean load (else each position its own).
     pub vehicle_mean_positions: bool,
-    /// A wheelset's contact table is rebuilt after this many step depth limits of wear.
-    pub geometry_refresh_fraction: f64,
     /// Per vehicle type: (id, wheel cells).
     pub wheel_cells: Vec<(String, usize)>,
     /// Wheel cells binned by the virtual track's classes (else by curve band).

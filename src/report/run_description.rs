@@ -59,7 +59,7 @@ pub fn settings(f: &RunFacts) -> Vec<(String, String)> {
             format!(
                 "a wheelset's table is rebuilt once a wheel has moved {} × the step's \
                  depth limit",
-                f.geometry_refresh_fraction
+                crate::planner::trajectory::GEOMETRY_REFRESH_FRACTION
             ),
         ),
         ("load cells".into(), cells_text(f)),
