@@ -1,6 +1,6 @@
 //! Contact benchmarks (issue 3 targets): table lookup ≤ 100 ns, Hertz solve ≤ 1 µs, Polach
-//! ≤ 200 ns, FASTSIM 20 × 20 ≤ 5 µs, building a ±12 mm table at 0.1 mm ≤ 50 ms; and FaStrip,
-//! one geometry solve, and Hertz load sharing for reference.
+//! ≤ 200 ns, FASTSIM 20 × 20 ≤ 5 µs (≤ 2 µs since issue 18), building a ±12 mm table at
+//! 0.1 mm ≤ 50 ms; and FaStrip, one geometry solve, and Hertz load sharing for reference.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use railwear::contact::polach::polach_unchecked;

@@ -9,6 +9,7 @@ mod cli_errors;
 mod cli_profile;
 mod common;
 mod contact_creepage;
+mod contact_fastsim_speedup;
 mod contact_geometry;
 mod contact_hertz;
 mod contact_kik_piotrowski;
