@@ -3,17 +3,19 @@
 //! Sirio fleet) into `reports/default/`.
 
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use anyhow::anyhow;
 use clap::Args;
 
 use super::CliError;
-use crate::planner::engine::{plan, PlanOptions};
+use crate::planner::checkpoint::{self, Manifest};
+use crate::planner::engine::{plan, plan_with, PlanOptions, RunHooks};
 use crate::planner::record::PlanResult;
 use crate::planner::step_check::{halved, StepCheck};
 use crate::planner::Forecast;
 use crate::planner::{read_and_merge, write_partial, Shard};
-use crate::report::output::OutputDir;
+use crate::report::output::{OutputDir, Resumed};
 use crate::report::planner_report::{write_folded, write_forecast, ReportError};
 use crate::scenario::Scenario;
 
@@ -53,9 +55,18 @@ pub struct RunArgs {
     #[arg(long)]
     pub shard: Option<Shard>,
     /// Stop starting new samples after this many minutes; the report covers the samples
-    /// finished and lists the others as not run.
+    /// finished and lists the others as not run (`--resume` runs them later).
     #[arg(long)]
     pub max_minutes: Option<f64>,
+    /// Continue an interrupted run of the same scenario into the same --out: a run killed
+    /// at any moment (its hidden staging folder .NAME.partial-PID stays beside the output
+    /// folder) or stopped (SIGINT, SIGTERM, --max-minutes) runs only the samples it had not
+    /// finished, and the report is the one an uninterrupted run writes, byte for byte.
+    /// Refused if the finished samples come from another scenario, seed, sample count or
+    /// shard. Without an interrupted run it starts a new one. Each finished sample is kept
+    /// on disk as it completes (staging folder, samples/), in every run.
+    #[arg(long)]
+    pub resume: bool,
     /// Replace an existing output folder.
     #[arg(long)]
     pub overwrite: bool,
@@ -109,12 +120,25 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
         )
         .into());
     }
+    if a.step_check && a.resume {
+        return Err(anyhow!("--step-check runs two whole plans: it cannot be resumed").into());
+    }
     let target = a
         .out
         .clone()
         .unwrap_or_else(|| default_out(&path, a.scenario.is_some()));
     // Create the folder first: a refused target fails before any work.
-    let out = OutputDir::create(&target, a.overwrite)?;
+    let mut out = if a.resume {
+        let (out, from) = OutputDir::resume(&target, a.overwrite)?;
+        match from {
+            Resumed::Interrupted(old) => eprintln!("resuming the run of {}", old.display()),
+            Resumed::Stopped => eprintln!("resuming the stopped run of {}", target.display()),
+            Resumed::Fresh => eprintln!("nothing to resume for {}: a new run", target.display()),
+        }
+        out
+    } else {
+        OutputDir::create(&target, a.overwrite)?
+    };
     let options = PlanOptions {
         samples,
         seed: a.seed.unwrap_or(scenario.run.seed),
@@ -123,24 +147,97 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
         max_minutes: a.max_minutes,
         progress: super::progress::samples(a.quiet),
     };
-    let result = plan(&scenario, &options)?;
     if a.step_check {
+        let result = plan(&scenario, &options)?;
         write_checked(&out, &scenario, &options, &result)?;
-    } else {
-        write_result(&out, &result, options.shard.count > 1)?;
+        let done = out.commit()?;
+        report_done(&done, &result);
+        return Ok(());
     }
+    out.keep_checkpoints();
+    let result = plan_checkpointed(&path, &scenario, &options, &out)?;
+    if result.not_run.is_empty() {
+        checkpoint::remove_checkpoint(out.staging()).map_err(|e| anyhow!("{e}"))?;
+    }
+    write_result(&out, &result, options.shard.count > 1)?;
     let done = out.commit()?;
+    report_done(&done, &result);
+    if STOP.load(Ordering::Relaxed) && !result.not_run.is_empty() {
+        return Err(anyhow!(
+            "stopped by a signal: {} samples not run (listed in {}); `railwear run` with the \
+             same arguments and --resume runs them",
+            result.not_run.len(),
+            done.display()
+        )
+        .into());
+    }
+    Ok(())
+}
+
+/// Set by the first SIGINT or SIGTERM: no further sample starts.
+static STOP: AtomicBool = AtomicBool::new(false);
+
+/// The first SIGINT/SIGTERM asks the run to stop after the samples in progress; a second
+/// one ends the process at once (its staging folder stays for `--resume`).
+fn stop_on_signals() {
+    let installed = ctrlc::set_handler(|| {
+        if STOP.swap(true, Ordering::Relaxed) {
+            eprintln!("\nsecond signal: stopping now (`--resume` continues the run)");
+            std::process::exit(130);
+        }
+        eprintln!(
+            "\nstopping after the samples in progress (a second signal stops at once); the \
+             report lists the samples not run"
+        );
+    });
+    if let Err(e) = installed {
+        eprintln!("warning: cannot handle SIGINT/SIGTERM ({e}); they end the run at once");
+    }
+}
+
+/// The plan with every finished sample kept in the staging folder as it completes, the
+/// samples a killed or stopped run finished taken from there, and the signals handled.
+fn plan_checkpointed(
+    path: &Path,
+    scenario: &Scenario,
+    options: &PlanOptions,
+    out: &OutputDir,
+) -> Result<PlanResult, CliError> {
+    let dir = out.staging().to_path_buf();
+    let scenario_bytes = std::fs::read(path).map_err(|e| anyhow!("{}: {e}", path.display()))?;
+    let shard = format!("{}/{}", options.shard.index, options.shard.count);
+    let finished = checkpoint::read_samples(&dir).map_err(|e| anyhow!("{e}"))?;
+    if !finished.is_empty() {
+        eprintln!("{} samples finished before, not run again", finished.len());
+    }
+    let on_layout = |layout: &crate::planner::record::PlanLayout| {
+        let manifest = Manifest::new(&scenario_bytes, &shard, layout);
+        checkpoint::adopt_manifest(&dir, &manifest).map_err(|e| e.to_string())
+    };
+    let on_sample = |r: &crate::planner::record::SampleRecord| {
+        checkpoint::write_sample(&dir, r).map_err(|e| e.to_string())
+    };
+    stop_on_signals();
+    let hooks = RunHooks {
+        finished,
+        on_layout: Some(&on_layout),
+        on_sample: Some(&on_sample),
+        stop: Some(&STOP),
+    };
+    Ok(plan_with(scenario, options, &hooks)?)
+}
+
+fn report_done(done: &Path, result: &PlanResult) {
     eprintln!(
         "wrote {} ({} samples run, {} failed, {} not run; {:.1} s, wear-load cache hit rate {:.1} \
             %)",
         done.display(),
         result.records.len(),
-        failed(&result),
+        failed(result),
         result.not_run.len(),
         result.wall_seconds,
         100.0 * result.cache.hit_rate()
     );
-    Ok(())
 }
 
 /// The forecast of `result` with the numerical-error section of a second run at half steps.

@@ -15,8 +15,20 @@
 //!    are a pure function of their inputs, whichever sample or thread extends them first, so
 //!    results do not depend on the thread count.
 //! 4. **Samples** in parallel (rayon, `--threads`), collected in sample order; a sample that
-//!    starts after `--max-minutes` is not run and is listed in `not_run`.
+//!    starts after `--max-minutes`, or after a stop was asked for ([`RunHooks::stop`]: SIGINT
+//!    or SIGTERM in the command line), is not run and is listed in `not_run`.
+//!
+//! **Resuming** ([`plan_with`], issue 20): the records of samples finished by an earlier,
+//! interrupted run are given back ([`RunHooks::finished`]) and only the others are run; each
+//! new record is handed to [`RunHooks::on_sample`] as soon as it is done (the command line
+//! writes it to disk). Trajectories are not saved: they are rebuilt as far as the remaining
+//! samples need them. A resumed result equals the uninterrupted one: the samples'
+//! records do not depend on which samples ran with them (shared trajectories are a pure
+//! function of their inputs), and the solve counts come from the records
+//! ([`CacheStats::of_records`]).
 
+use std::collections::BTreeSet;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use rayon::prelude::*;
@@ -24,19 +36,53 @@ use rayon::prelude::*;
 use crate::planner::build::build_trajectories;
 use crate::planner::prepare::prepare;
 use crate::planner::prewarm::prewarm;
-use crate::planner::record::{
-    CacheStats, ConvergedByStage, PlanResult, SampleRecord, SeizureWatch, StepCounts,
-};
-use crate::planner::sample::{draw_load_state, run_sample, SampleContext, Trajectories};
+use crate::planner::record::{CacheStats, PlanLayout, PlanResult, SampleRecord};
+use crate::planner::sample::{run_sample, SampleContext};
 use crate::scenario::Scenario;
 
 pub use crate::planner::error::PlannerError;
 pub use crate::planner::options::PlanOptions;
 
+/// Checks a plan's layout before its samples run (`Err`: the reason not to go on).
+pub type LayoutCheck<'h> = &'h (dyn Fn(&PlanLayout) -> Result<(), String> + Sync);
+/// Keeps a finished sample's record (`Err`: why it could not).
+pub type SampleKeeper<'h> = &'h (dyn Fn(&SampleRecord) -> Result<(), String> + Sync);
+
+/// What a resumable run is told and tells (all optional; [`RunHooks::default`] is a plain
+/// run).
+#[derive(Default)]
+pub struct RunHooks<'h> {
+    /// Records of samples an earlier run of the same plan finished: not run again.
+    pub finished: Vec<SampleRecord>,
+    /// Called once with the plan's layout before any sample runs: refuses (with its message)
+    /// to go on, e.g. when the finished records come from another plan.
+    pub on_layout: Option<LayoutCheck<'h>>,
+    /// Called with each new record as soon as it is done, from the worker that ran it.
+    pub on_sample: Option<SampleKeeper<'h>>,
+    /// Once set, samples not yet started are not run (listed in `not_run`) and the
+    /// reference trajectories not yet started are not extended.
+    pub stop: Option<&'h AtomicBool>,
+}
+
+impl RunHooks<'_> {
+    fn stopped(&self) -> bool {
+        self.stop.is_some_and(|s| s.load(Ordering::Relaxed))
+    }
+}
+
 /// Runs the plan's samples of `options.shard`.
 pub fn plan(scenario: &Scenario, options: &PlanOptions) -> Result<PlanResult, PlannerError> {
+    plan_with(scenario, options, &RunHooks::default())
+}
+
+/// As [`plan`], resumable: see [`RunHooks`] and the module docs.
+pub fn plan_with(
+    scenario: &Scenario,
+    options: &PlanOptions,
+    hooks: &RunHooks,
+) -> Result<PlanResult, PlannerError> {
     let policy = scenario.fleet.reprofiling.clone();
-    let mut results = plan_policies(scenario, options, std::slice::from_ref(&policy))?;
+    let mut results = run_policies(scenario, options, std::slice::from_ref(&policy), hooks)?;
     Ok(results.remove(0))
 }
 
@@ -47,15 +93,29 @@ pub fn plan_policies(
     options: &PlanOptions,
     policies: &[crate::fleet::ReprofilingPolicy],
 ) -> Result<Vec<PlanResult>, PlannerError> {
+    run_policies(scenario, options, policies, &RunHooks::default())
+}
+
+fn run_policies(
+    scenario: &Scenario,
+    options: &PlanOptions,
+    policies: &[crate::fleet::ReprofilingPolicy],
+    hooks: &RunHooks,
+) -> Result<Vec<PlanResult>, PlannerError> {
     let started = Instant::now();
     let prepared = prepare(scenario, options)?;
+    if let Some(check) = hooks.on_layout {
+        check(&prepared.layout).map_err(PlannerError::Resume)?;
+    }
     let mut scenario = scenario.clone();
     scenario.run.seed = options.seed;
-    let indices: Vec<u32> = options
+    let shard_samples: BTreeSet<u32> = options
         .shard
         .samples(u64::from(options.samples))
         .map(|i| i as u32)
         .collect();
+    let done = finished_samples(hooks, &shard_samples, policies.len())?;
+    let indices: Vec<u32> = shard_samples.difference(&done).copied().collect();
     if indices.is_empty() {
         // No sample reads a rail: the wheel states need not be found (they extend every
         // wheel trajectory over the horizon).
@@ -83,7 +143,16 @@ pub fn plan_policies(
         };
         let warm = || {
             let reference = &prepared.reference;
-            prewarm(&scenario, &trajectories, reference, &indices, policy, &tick)
+            let stop = || hooks.stopped();
+            prewarm(
+                &scenario,
+                &trajectories,
+                reference,
+                &indices,
+                policy,
+                &tick,
+                &stop,
+            )
         };
         match &pool {
             Some(p) => p.install(warm),
@@ -99,27 +168,32 @@ pub fn plan_policies(
             rails_total: prepared.layout.rails.len(),
             policy,
         };
-        let run_one = |&i: &u32| -> Option<SampleRecord> {
-            if deadline.is_some_and(|d| started.elapsed().as_secs_f64() > d) {
-                return None;
+        let run_one = |&i: &u32| -> Result<Option<SampleRecord>, PlannerError> {
+            let late = deadline.is_some_and(|d| started.elapsed().as_secs_f64() > d);
+            if late || hooks.stopped() {
+                return Ok(None);
             }
             let r = run_sample(&ctx, i);
+            if let Some(keep) = hooks.on_sample {
+                keep(&r).map_err(PlannerError::Resume)?;
+            }
             bar.advance(1);
-            Some(r)
+            Ok(Some(r))
         };
-        let outcomes: Vec<Option<SampleRecord>> = match &pool {
+        let outcomes: Vec<Result<Option<SampleRecord>, PlannerError>> = match &pool {
             Some(p) => p.install(|| indices.par_iter().map(run_one).collect()),
             None => indices.par_iter().map(run_one).collect(),
         };
-        let mut records = Vec::new();
+        let mut records: Vec<SampleRecord> = hooks.finished.clone();
         let mut not_run = Vec::new();
         for (i, o) in indices.iter().zip(outcomes) {
-            match o {
+            match o? {
                 Some(r) => records.push(r),
                 None => not_run.push(*i),
             }
         }
-        let cache = cache_stats(&trajectories, &scenario, &records);
+        records.sort_by_key(|r| r.sample);
+        let cache = CacheStats::of_records(&records);
         results.push(PlanResult {
             layout: prepared.layout.clone(),
             shard: format!("{}/{}", options.shard.index, options.shard.count),
@@ -133,53 +207,34 @@ pub fn plan_policies(
     Ok(results)
 }
 
-/// Wear-load evaluations computed, against those that evaluating every sample on its own
-/// would have needed: each sample would have computed the trajectories of its load
-/// state (to the same lengths, an estimate from above the shared lengths).
-fn cache_stats(t: &Trajectories, scenario: &Scenario, records: &[SampleRecord]) -> CacheStats {
-    // (load state, counts) of every wheel and rail trajectory.
-    let wheel_counts = t.wheels.iter().flat_map(|set| {
-        set.iter()
-            .enumerate()
-            .filter_map(|(f, traj)| traj.lock().ok().map(|g| (f, g.counts())))
-    });
-    let rail_counts = t.rails.iter().flat_map(|set| {
-        set.iter()
-            .enumerate()
-            .filter_map(|(f, traj)| traj.lock().ok().map(|g| (f, g.counts())))
-    });
-    let mut per_state = vec![0u64; scenario.planner.load_states().len()];
-    let mut worst_residual: f64 = 0.0;
-    let (mut reused_solves, mut unworn_cells, mut continued_solves) = (0, 0, 0);
-    let mut converged = ConvergedByStage::default();
-    let mut wear_steps = StepCounts::default();
-    let mut seizure = SeizureWatch::default();
-    for (f, c) in wheel_counts.chain(rail_counts) {
-        per_state[f] += c.evaluations;
-        worst_residual = worst_residual.max(c.worst_residual);
-        reused_solves += c.reused;
-        unworn_cells += c.dropped;
-        continued_solves += c.continued;
-        converged = converged.merged(&c.converged);
-        wear_steps = wear_steps.merged(&c.steps);
-        seizure = seizure.merged(&c.seizure);
+/// The samples of the finished records, each once and of this shard; a resumed study
+/// (several policies) is not supported.
+fn finished_samples(
+    hooks: &RunHooks,
+    shard: &BTreeSet<u32>,
+    policies: usize,
+) -> Result<BTreeSet<u32>, PlannerError> {
+    if !hooks.finished.is_empty() && policies != 1 {
+        return Err(PlannerError::Resume(
+            "a run of several reprofiling policies cannot be resumed".into(),
+        ));
     }
-    let computed: u64 = per_state.iter().sum();
-    let requests: u64 = records
-        .iter()
-        .map(|r| per_state[draw_load_state(scenario, r.sample)])
-        .sum();
-    CacheStats {
-        requests: requests.max(computed),
-        computed,
-        worst_residual,
-        reused_solves,
-        unworn_cells,
-        continued_solves,
-        converged,
-        wear_steps,
-        seizure,
+    let mut done = BTreeSet::new();
+    for r in &hooks.finished {
+        if !shard.contains(&r.sample) {
+            return Err(PlannerError::Resume(format!(
+                "finished sample {} is not a sample of this run's shard",
+                r.sample
+            )));
+        }
+        if !done.insert(r.sample) {
+            return Err(PlannerError::Resume(format!(
+                "sample {} is finished twice",
+                r.sample
+            )));
+        }
     }
+    Ok(done)
 }
 
 #[cfg(test)]

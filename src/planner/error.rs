@@ -40,6 +40,10 @@ pub enum PlannerError {
     Setup(String),
     #[error("cannot start {0} worker threads: {1}")]
     Threads(usize, String),
+    /// A resumed run's finished samples do not fit the plan, or a finished record could
+    /// not be kept.
+    #[error("{0}")]
+    Resume(String),
 }
 
 #[cfg(test)]

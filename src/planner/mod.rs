@@ -15,6 +15,7 @@
 //! | the run: layout, rayon over samples, shards | [`engine`] |
 //! | per-sample records (the partial accumulators) | [`record`] |
 //! | shard files and merge | [`partial`] |
+//! | checkpoints of finished samples (`--resume`) | [`checkpoint`] |
 //! | folding records into manifolds and distributions | [`aggregate`] |
 //! | the reprofiling-interval study | [`study`] |
 //! | the numerical error from a coarse/fine pair of runs | [`step_check`] |
@@ -24,6 +25,7 @@
 pub mod aggregate;
 pub mod build;
 pub mod cells;
+pub mod checkpoint;
 pub mod description;
 pub mod engine;
 pub mod error;

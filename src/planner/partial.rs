@@ -23,14 +23,14 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::record::{PlanLayout, PlanResult, RunFacts, SampleOutcome, SampleRecord};
+use super::record::{CacheStats, PlanLayout, PlanResult, RunFacts, SampleOutcome, SampleRecord};
 
 /// File name of a shard's partial result inside its output folder.
 pub const PARTIAL_FILE_NAME: &str = "partial.json";
 /// Value of the envelope's `format` key.
 pub const PARTIAL_FORMAT: &str = "railwear-partial";
 /// Version of the partial-file layout; bumped whenever [`PlanResult`]'s serde form changes.
-pub const PARTIAL_FORMAT_VERSION: u32 = 1;
+pub const PARTIAL_FORMAT_VERSION: u32 = 2;
 
 /// A partial file could not be written or read.
 #[derive(Debug, thiserror::Error)]
@@ -189,7 +189,7 @@ fn first_bad(values: &[f64]) -> Option<(usize, f64)> {
 }
 
 /// The first non-finite number of one sample's record.
-fn record_non_finite(rec: &SampleRecord) -> Option<(String, f64)> {
+pub(crate) fn record_non_finite(rec: &SampleRecord) -> Option<(String, f64)> {
     let at = |what: String, v: f64| Some((format!("sample {}: {what}", rec.sample), v));
     let inputs = [
         ("friction", rec.inputs.friction),
@@ -293,8 +293,9 @@ pub enum MergeError {
 
 /// Unions shard results into one: layouts must be equal, a sample may appear in one shard
 /// only; records come out sorted by sample index, `not_run` lists every plan sample present
-/// in no shard (stopped by `--max-minutes`, or its shard was not merged), cache counts and
-/// wall seconds are summed (the latter is the total compute time), and the shard label is
+/// in no shard (stopped by `--max-minutes`, or its shard was not merged), the solve counts
+/// are those of the steps the merged records read ([`CacheStats::of_records`], what one run
+/// of those samples states), wall seconds are summed (the total compute time), and the shard label is
 /// `"merged"`.
 pub fn merge_results(parts: Vec<PlanResult>) -> Result<PlanResult, MergeError> {
     let first = parts.first().ok_or(MergeError::Empty)?;
@@ -324,28 +325,12 @@ pub fn merge_results(parts: Vec<PlanResult>) -> Result<PlanResult, MergeError> {
         wall_seconds: 0.0,
     };
     for part in parts {
-        merged.cache.requests = merged.cache.requests.saturating_add(part.cache.requests);
-        merged.cache.computed = merged.cache.computed.saturating_add(part.cache.computed);
-        merged.cache.worst_residual = merged.cache.worst_residual.max(part.cache.worst_residual);
-        merged.cache.reused_solves = merged
-            .cache
-            .reused_solves
-            .saturating_add(part.cache.reused_solves);
-        merged.cache.unworn_cells = merged
-            .cache
-            .unworn_cells
-            .saturating_add(part.cache.unworn_cells);
-        merged.cache.continued_solves = merged
-            .cache
-            .continued_solves
-            .saturating_add(part.cache.continued_solves);
-        merged.cache.converged = merged.cache.converged.merged(&part.cache.converged);
-        merged.cache.wear_steps = merged.cache.wear_steps.merged(&part.cache.wear_steps);
-        merged.cache.seizure = merged.cache.seizure.merged(&part.cache.seizure);
         merged.wall_seconds += part.wall_seconds;
         merged.records.extend(part.records);
     }
     merged.records.sort_by_key(|r| r.sample);
+    // The counts of the steps the merged samples read: those a single run states.
+    merged.cache = CacheStats::of_records(&merged.records);
     merged.not_run = (0..merged.layout.samples)
         .filter(|s| !owner.contains_key(s))
         .collect();
@@ -470,7 +455,9 @@ fn list<T: PartialEq>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::planner::record::{CacheStats, SampledInputs};
+    use crate::planner::record::{
+        CacheStats, SampledInputs, SolveCounts, TrajectoryKey, TrajectoryRead,
+    };
 
     fn layout() -> PlanLayout {
         PlanLayout {
@@ -501,6 +488,19 @@ mod tests {
                 mean_daily_distance_m: 400e3,
             },
             outcome: SampleOutcome::Done(Default::default()),
+            // Every sample reads one shared trajectory, sample s as far as its step s, up to
+            // which 3 (s + 1) solves were made.
+            reads: vec![TrajectoryRead {
+                trajectory: TrajectoryKey::Wheel {
+                    set: 0,
+                    load_state: 0,
+                },
+                step: sample,
+                counts: SolveCounts {
+                    evaluations: 3 * (u64::from(sample) + 1),
+                    ..Default::default()
+                },
+            }],
         }
     }
 
@@ -573,8 +573,10 @@ mod tests {
         let samples: Vec<u32> = merged.records.iter().map(|r| r.sample).collect();
         assert_eq!(samples, vec![0, 1, 3]);
         assert_eq!(merged.not_run, vec![2]);
-        assert_eq!(merged.cache.requests, 20);
-        assert_eq!(merged.cache.computed, 6);
+        // The counts are those of the farthest read (sample 3's: 3 × 4 = 12 solves), not the
+        // shards' sums; each of the 3 samples alone would have made them: 36 requests.
+        assert_eq!(merged.cache.computed, 12);
+        assert_eq!(merged.cache.requests, 36);
         assert_eq!(merged.shard, "merged");
         assert!(matches!(merge_results(vec![]), Err(MergeError::Empty)));
         let err = merge_results(vec![result("1/2", &[7])]).unwrap_err();

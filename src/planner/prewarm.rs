@@ -151,7 +151,8 @@ fn jobs<'t, 'a, 'p>(
 
 /// Extends the trajectories the `samples` will read under `policy`, with as many workers as
 /// the current rayon pool has threads; `reference` is the reference operation sample's
-/// histories; `done` is called after each trajectory with (done, total).
+/// histories; `done` is called after each trajectory with (done, total); once `stop` is
+/// true no further trajectory is started.
 pub fn prewarm(
     s: &Scenario,
     t: &Trajectories,
@@ -159,6 +160,7 @@ pub fn prewarm(
     samples: &[u32],
     policy: &ReprofilingPolicy,
     done: &(dyn Fn(usize, usize) + Sync),
+    stop: &(dyn Fn() -> bool + Sync),
 ) {
     let jobs = jobs(s, t, reference, samples, policy);
     let next = AtomicUsize::new(0);
@@ -170,6 +172,9 @@ pub fn prewarm(
             scope.spawn(|_| loop {
                 let i = next.fetch_add(1, Ordering::Relaxed);
                 let Some(job) = jobs.get(i) else { break };
+                if stop() {
+                    break;
+                }
                 job.run();
                 done(finished.fetch_add(1, Ordering::Relaxed) + 1, jobs.len());
             });

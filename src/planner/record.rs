@@ -336,6 +336,64 @@ pub struct SampleRecord {
     pub sample: u32,
     pub inputs: SampledInputs,
     pub outcome: SampleOutcome,
+    /// The trajectories it read, in key order (see [`TrajectoryRead`]).
+    #[serde(default)]
+    pub reads: Vec<TrajectoryRead>,
+}
+
+/// What the steady-curving solves and wear steps of a trajectory did up to one of its
+/// steps (cumulative from its start; every count only grows along the trajectory).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct SolveCounts {
+    pub evaluations: u64,
+    /// Solves that failed from every start and took the previous state's loads of their cell.
+    pub reused: u64,
+    /// Wide-curve cells without an equilibrium, taken as unworn.
+    pub dropped: u64,
+    /// Solves that converged only after the profile continuation (counted among the
+    /// converged ones too, by the stage of their last solve).
+    pub continued: u64,
+    /// Largest equilibrium residual accepted.
+    pub worst_residual: f64,
+    /// Solves that converged, by stage.
+    pub converged: ConvergedByStage,
+    /// The trajectory's wear steps.
+    pub steps: StepCounts,
+    /// Seizure share and high-pressure patches of its steps' loads.
+    pub seizure: SeizureWatch,
+}
+
+/// Which shared trajectory a sample read.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
+pub enum TrajectoryKey {
+    /// The wheels of vehicle start set `set` under load state `load_state`.
+    Wheel { set: u32, load_state: u32 },
+    /// The rails of rail curve `curve` under load state `load_state`.
+    Rail { curve: u32, load_state: u32 },
+}
+
+impl TrajectoryKey {
+    pub fn load_state(&self) -> u32 {
+        match *self {
+            TrajectoryKey::Wheel { load_state, .. } | TrajectoryKey::Rail { load_state, .. } => {
+                load_state
+            }
+        }
+    }
+}
+
+/// How far a sample read one trajectory: the step that covers its farthest read (or the
+/// trajectory's stop, one past its last step) and the trajectory's counts up to it.
+///
+/// The counts a report states are those of the steps the samples read, taken from the
+/// records (the farthest read of each trajectory over all samples), not from the
+/// trajectories in memory: so they are a function of the set of samples alone, and a run,
+/// the merge of its shards and a resumed run state the same counts (issue 20).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TrajectoryRead {
+    pub trajectory: TrajectoryKey,
+    pub step: u32,
+    pub counts: SolveCounts,
 }
 
 /// How the deterministic core's wear-load cache was used (for the summary and benches).
@@ -506,6 +564,46 @@ impl ConvergedByStage {
 }
 
 impl CacheStats {
+    /// The counts of the steps the `records` read: per trajectory its farthest read over
+    /// all records, summed over trajectories. `requests` is what evaluating each sample on
+    /// its own would have cost: per record, the evaluations of every trajectory of its load
+    /// state (an estimate from above, as the shared lengths are the longest).
+    pub fn of_records(records: &[SampleRecord]) -> Self {
+        let mut farthest: std::collections::BTreeMap<TrajectoryKey, TrajectoryRead> =
+            std::collections::BTreeMap::new();
+        for read in records.iter().flat_map(|r| r.reads.iter()) {
+            farthest
+                .entry(read.trajectory)
+                .and_modify(|f| {
+                    if read.step > f.step {
+                        *f = *read;
+                    }
+                })
+                .or_insert(*read);
+        }
+        let mut per_state: std::collections::BTreeMap<u32, u64> = Default::default();
+        let mut c = CacheStats::default();
+        for read in farthest.values() {
+            let n = &read.counts;
+            *per_state.entry(read.trajectory.load_state()).or_default() += n.evaluations;
+            c.computed += n.evaluations;
+            c.worst_residual = c.worst_residual.max(n.worst_residual);
+            c.reused_solves += n.reused;
+            c.unworn_cells += n.dropped;
+            c.continued_solves += n.continued;
+            c.converged = c.converged.merged(&n.converged);
+            c.wear_steps = c.wear_steps.merged(&n.steps);
+            c.seizure = c.seizure.merged(&n.seizure);
+        }
+        let requests: u64 = records
+            .iter()
+            .filter_map(|r| r.reads.first())
+            .map(|read| per_state[&read.trajectory.load_state()])
+            .sum();
+        c.requests = requests.max(c.computed);
+        c
+    }
+
     pub fn hit_rate(&self) -> f64 {
         if self.requests == 0 {
             0.0

@@ -16,6 +16,7 @@
 //!   axles on both rails of the track it uses) plus other traffic at its expected daily
 //!   rate; the rail state at P passages is the reference trajectory's at κ·P.
 
+use std::collections::BTreeMap;
 use std::sync::Mutex;
 
 use rand::Rng;
@@ -26,7 +27,8 @@ use crate::operation::SampleSettings;
 use crate::planner::cells::{RailCurveSide, SectionTrack};
 use crate::planner::record::{
     RailMeasureRow, RailObservation, SampleFailure, SampleOutcome, SampleOutput, SampleRecord,
-    SampledInputs, TimeToLimitRow, TurningRow, WheelMeasureRow, WheelObservation,
+    SampledInputs, TimeToLimitRow, TrajectoryKey, TrajectoryRead, TurningRow, WheelMeasureRow,
+    WheelObservation,
 };
 use crate::planner::seeds::{sample_rng, Purpose};
 use crate::planner::trajectory::{RailTrajectory, WheelState, WheelTrajectory};
@@ -138,7 +140,16 @@ pub fn run_sample(ctx: &SampleContext, sample: u32) -> SampleRecord {
         irregularity_realisation: realisation,
         mean_daily_distance_m: 0.0,
     };
-    let outcome = match evaluate(ctx, sample, load_state, wear_factor, &mut inputs) {
+    let mut farthest = Farthest::new();
+    let evaluated = evaluate(
+        ctx,
+        sample,
+        load_state,
+        wear_factor,
+        &mut inputs,
+        &mut farthest,
+    );
+    let outcome = match evaluated {
         Ok(out) => SampleOutcome::Done(out),
         Err(Failure { stage, reason }) => SampleOutcome::Failed(SampleFailure {
             stage: stage.into(),
@@ -149,6 +160,49 @@ pub fn run_sample(ctx: &SampleContext, sample: u32) -> SampleRecord {
         sample,
         inputs,
         outcome,
+        reads: farthest.reads(ctx.trajectories),
+    }
+}
+
+/// The farthest position a sample read on each trajectory (reference distance, m, or axle
+/// passages), for the counts its record carries ([`TrajectoryRead`]).
+struct Farthest(BTreeMap<TrajectoryKey, f64>);
+
+impl Farthest {
+    fn new() -> Self {
+        Farthest(BTreeMap::new())
+    }
+
+    fn note(&mut self, key: TrajectoryKey, position: f64) {
+        let p = self.0.entry(key).or_insert(position);
+        *p = p.max(position);
+    }
+
+    /// The covering step of each farthest read and the counts up to it. A poisoned lock
+    /// (a panicked worker, reported by the sample itself) leaves its trajectory out.
+    fn reads(&self, t: &Trajectories) -> Vec<TrajectoryRead> {
+        self.0
+            .iter()
+            .filter_map(|(&key, &position)| {
+                let (step, counts) = match key {
+                    TrajectoryKey::Wheel { set, load_state } => t.wheels[set as usize]
+                        [load_state as usize]
+                        .lock()
+                        .ok()?
+                        .counts_to(position),
+                    TrajectoryKey::Rail { curve, load_state } => t.rails[curve as usize]
+                        [load_state as usize]
+                        .lock()
+                        .ok()?
+                        .counts_to(position),
+                };
+                Some(TrajectoryRead {
+                    trajectory: key,
+                    step,
+                    counts,
+                })
+            })
+            .collect()
     }
 }
 
@@ -213,6 +267,7 @@ fn evaluate(
     load_state: usize,
     kappa: f64,
     inputs: &mut SampledInputs,
+    farthest: &mut Farthest,
 ) -> Result<SampleOutput, Failure> {
     let s = ctx.scenario;
     let settings = SampleSettings {
@@ -229,10 +284,17 @@ fn evaluate(
     inputs.mean_daily_distance_m = total / (traffic.vehicle_m.len().max(1) * days.max(1)) as f64;
     let mut out = SampleOutput::default();
     for v in 0..s.fleet.vehicles.len() {
-        run_vehicle(ctx, v, load_state, kappa, &traffic.vehicle_m[v], &mut out)
-            .map_err(|r| Failure::at("wheel wear", r))?;
+        let mut farthest_m = 0.0;
+        let daily = &traffic.vehicle_m[v];
+        let run = run_vehicle(ctx, v, load_state, kappa, daily, &mut out, &mut farthest_m);
+        let key = TrajectoryKey::Wheel {
+            set: ctx.trajectories.vehicle_set[v] as u32,
+            load_state: load_state as u32,
+        };
+        farthest.note(key, farthest_m);
+        run.map_err(|r| Failure::at("wheel wear", r))?;
     }
-    run_rails(ctx, load_state, kappa, &traffic.track, &mut out)
+    run_rails(ctx, load_state, kappa, &traffic.track, &mut out, farthest)
         .map_err(|r| Failure::at("rail wear", r))?;
     Ok(out)
 }
@@ -252,6 +314,7 @@ fn run_vehicle(
     kappa: f64,
     daily_m: &[f64],
     out: &mut SampleOutput,
+    farthest_m: &mut f64,
 ) -> Result<(), String> {
     let s = ctx.scenario;
     let t = ctx.trajectories;
@@ -274,6 +337,7 @@ fn run_vehicle(
         }
         state.since_m += d;
         state.odometer_m += d;
+        *farthest_m = farthest_m.max(kappa * state.since_m);
         let measures: Vec<WheelState> = {
             let mut tr = traj.lock().map_err(|_| "a worker panicked".to_string())?;
             tr.extend_to(kappa * state.since_m);
@@ -455,6 +519,7 @@ fn run_rails(
     kappa: f64,
     track: &[Vec<(f64, f64)>],
     out: &mut SampleOutput,
+    farthest: &mut Farthest,
 ) -> Result<(), String> {
     let t = ctx.trajectories;
     for rail in 0..ctx.rails_total {
@@ -471,6 +536,11 @@ fn run_rails(
             let (passages, tonnes) = daily[..upto]
                 .iter()
                 .fold((0.0, 0.0), |a, c| (a.0 + c.0, a.1 + c.1));
+            let key = TrajectoryKey::Rail {
+                curve: traj as u32,
+                load_state: load_state as u32,
+            };
+            farthest.note(key, kappa * passages);
             tr.extend_to(kappa * passages);
             let (depth, m) = tr.at(k, kappa * passages)?;
             out.rail_profiles.push(RailObservation {

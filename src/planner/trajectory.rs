@@ -41,7 +41,9 @@ use crate::contact::ProfileId;
 use crate::planner::load_core::LoadCore;
 use crate::planner::quasi_static::{CellLoads, CurveCase};
 use crate::planner::rail_wheels::RailWheelState;
-use crate::planner::record::{ConvergedByStage, ProfileGrid, SeizureWatch, StepCounts};
+use crate::planner::record::{
+    ConvergedByStage, ProfileGrid, SeizureWatch, SolveCounts, StepCounts,
+};
 use crate::profile::measures::{radius_loss, rail_wear, wheel_measures};
 use crate::profile::{GeometryError, Profile, ProfilePoint};
 use crate::progress::{Progress, SharedProgress, Tracing};
@@ -52,27 +54,6 @@ use crate::vehicle::setup::Rails;
 use crate::wear::step_control::{decide, measure_gap_m, StepDecision};
 use crate::wear::update::{sizing_load, update_profile, Smoothing, UpdateScratch};
 use crate::wear::{StepStrategy, WearLoad};
-
-/// What the steady-curving solves of a trajectory did (for the cache statistics).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct SolveCounts {
-    pub evaluations: u64,
-    /// Solves that failed from every start and took the previous state's loads of their cell.
-    pub reused: u64,
-    /// Wide-curve cells without an equilibrium, taken as unworn.
-    pub dropped: u64,
-    /// Solves that converged only after the profile continuation (counted among the
-    /// converged ones too, by the stage of their last solve).
-    pub continued: u64,
-    /// Largest equilibrium residual accepted.
-    pub worst_residual: f64,
-    /// Solves that converged, by stage.
-    pub converged: ConvergedByStage,
-    /// The trajectory's wear steps.
-    pub steps: StepCounts,
-    /// Seizure share and high-pressure patches of its steps' loads.
-    pub seizure: SeizureWatch,
-}
 
 /// Maintenance measures of a wheel state, m.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -215,6 +196,10 @@ pub struct Trajectory<K: TrajectoryKind> {
     pub steps: Vec<K::Step>,
     /// Why it cannot go on, once it cannot (`None`: it can be extended).
     stop: Option<TrajectoryEnd>,
+    /// The solve counts up to each step (`counts_so_far[i]`: after step `i` was found),
+    /// and up to the stop, for the reads the samples record ([`TrajectoryRead`]).
+    counts_so_far: Vec<SolveCounts>,
+    counts_at_stop: Option<SolveCounts>,
     memory: SolveMemory,
     /// Who is told of the developer traces, and which it asked for (read once).
     observer: SharedProgress,
@@ -229,6 +214,8 @@ pub trait TrajectoryKind: Sized {
     fn position(step: &Self::Step) -> f64;
     /// One more state of `t` (or its stop set to [`TrajectoryEnd::Stationary`]).
     fn advance(t: &mut Trajectory<Self>) -> Result<(), String>;
+    /// What the solves and steps of `t` did so far.
+    fn counts(t: &Trajectory<Self>) -> SolveCounts;
 }
 
 impl<K: TrajectoryKind> Trajectory<K> {
@@ -236,6 +223,7 @@ impl<K: TrajectoryKind> Trajectory<K> {
     /// position) or the trajectory stops; the stop is kept, so a later extension returns it
     /// at once.
     pub fn extend_to(&mut self, target: f64) -> TrajectoryEnd {
+        self.note_counts();
         while self.stop.is_none() && K::position(self.steps.last().expect("never empty")) < target {
             if self.steps.len() > MAX_STEPS {
                 self.stop = Some(TrajectoryEnd::StepCap);
@@ -244,8 +232,35 @@ impl<K: TrajectoryKind> Trajectory<K> {
             if let Err(e) = K::advance(self) {
                 self.stop = Some(TrajectoryEnd::Failed(TrajectoryError(e)));
             }
+            self.note_counts();
         }
         self.stop.clone().unwrap_or(TrajectoryEnd::Reached)
+    }
+
+    /// Keeps the counts of every step found since the last call, and of the stop.
+    fn note_counts(&mut self) {
+        while self.counts_so_far.len() < self.steps.len() {
+            let c = K::counts(self);
+            self.counts_so_far.push(c);
+        }
+        if self.stop.is_some() && self.counts_at_stop.is_none() {
+            self.counts_at_stop = Some(K::counts(self));
+        }
+    }
+
+    /// The step that covers a read at `position` — the first at or past it, or one past the
+    /// last step when the trajectory stopped before it — and the counts up to it.
+    pub fn counts_to(&mut self, position: f64) -> (u32, SolveCounts) {
+        self.note_counts();
+        let covering = self.steps.iter().position(|s| K::position(s) >= position);
+        match (covering, self.counts_at_stop) {
+            (Some(i), _) => (i as u32, self.counts_so_far[i]),
+            (None, Some(stop)) => (self.steps.len() as u32, stop),
+            (None, None) => {
+                let last = self.steps.len() - 1;
+                (last as u32, self.counts_so_far[last])
+            }
+        }
     }
 
     /// Why it cannot be extended, once it cannot.
@@ -284,6 +299,9 @@ impl TrajectoryKind for WheelKind<'_> {
     }
     fn advance(t: &mut Trajectory<Self>) -> Result<(), String> {
         t.advance()
+    }
+    fn counts(t: &Trajectory<Self>) -> SolveCounts {
+        t.counts()
     }
 }
 
@@ -708,6 +726,8 @@ impl<'a> WheelTrajectory<'a> {
             settings,
             steps: vec![first],
             stop: None,
+            counts_so_far: Vec::new(),
+            counts_at_stop: None,
             memory: SolveMemory::with_cells(cells_count),
             tracing: observer.tracing(),
             observer,
@@ -1222,6 +1242,9 @@ impl TrajectoryKind for RailKind<'_> {
     fn advance(t: &mut Trajectory<Self>) -> Result<(), String> {
         t.advance()
     }
+    fn counts(t: &Trajectory<Self>) -> SolveCounts {
+        t.counts()
+    }
 }
 
 fn rail_state(profile: &Profile, initial: &Profile) -> Result<RailState, String> {
@@ -1267,6 +1290,8 @@ impl<'a> RailTrajectory<'a> {
             settings,
             steps: vec![first],
             stop: None,
+            counts_so_far: Vec::new(),
+            counts_at_stop: None,
             memory: SolveMemory::with_cells(0),
             tracing: observer.tracing(),
             observer,

@@ -56,7 +56,7 @@ pub fn write_folded(
         .collect();
     files.extend(write_forecast_plots(&dir.file(""), forecast)?);
     files.push(SUMMARY_FILE.to_string());
-    let text = summary_markdown(result, forecast, &files, check);
+    let text = summary_markdown(forecast, &files, check);
     dir.write(SUMMARY_FILE, text.as_bytes())?;
     Ok(files)
 }

@@ -21,7 +21,6 @@ use std::fmt::Write as _;
 
 use crate::fleet::reprofiling::en15313_limits;
 use crate::planner::aggregate::{binomial_fraction, Forecast, Spread};
-use crate::planner::record::PlanResult;
 use crate::planner::step_check::StepCheck;
 use crate::profile::MM;
 
@@ -56,15 +55,10 @@ fn cell(text: &str) -> String {
 
 /// The summary text; `files` are the names of every file of the folder; `check` the
 /// coarse/fine comparison of a run with `--step-check`.
-pub fn summary_markdown(
-    result: &PlanResult,
-    f: &Forecast,
-    files: &[String],
-    check: Option<&StepCheck>,
-) -> String {
+pub fn summary_markdown(f: &Forecast, files: &[String], check: Option<&StepCheck>) -> String {
     let mut s = String::new();
     header(&mut s, f);
-    samples_section(&mut s, result, f);
+    samples_section(&mut s, f);
     inputs_section(&mut s, f);
     wheels_section(&mut s, f);
     limits_section(&mut s, f);
@@ -81,7 +75,21 @@ fn header(s: &mut String, f: &Forecast) {
     let _ = writeln!(s, "# Wear forecast: {}\n", l.scenario);
     let _ = writeln!(s, "- scenario file: `{}`", l.scenario_file);
     let _ = writeln!(s, "- master seed: {}", l.seed);
-    let _ = writeln!(s, "- shard: {}", f.shard);
+    // A whole run and the merge of all its shards state the same (issue 20: their
+    // summaries are byte-identical); a single shard of several says which it is.
+    let one_of_several = f
+        .shard
+        .split_once('/')
+        .is_some_and(|(_, n)| n.trim() != "1");
+    if one_of_several {
+        let _ = writeln!(
+            s,
+            "- shard: {} (of the plan's {} samples)",
+            f.shard, l.samples
+        );
+    } else {
+        let _ = writeln!(s, "- samples of the plan: {}", l.samples);
+    }
     let _ = writeln!(
         s,
         "- horizon: {} days, profile snapshots at days {}\n",
@@ -105,7 +113,7 @@ fn index_list(samples: &[u32]) -> String {
     }
 }
 
-fn samples_section(s: &mut String, result: &PlanResult, f: &Forecast) {
+fn samples_section(s: &mut String, f: &Forecast) {
     let planned = f.layout.samples;
     let run = f.samples.len();
     let failed = f.failures.len();
@@ -119,12 +127,13 @@ fn samples_section(s: &mut String, result: &PlanResult, f: &Forecast) {
         f.not_run.len()
     );
     if !f.not_run.is_empty() {
-        let why = if result.shard == "merged" {
-            "stopped by `--max-minutes` before they started, or their shard was not merged"
-        } else {
-            "stopped by `--max-minutes` before they started"
-        };
-        let _ = writeln!(s, "Not run ({why}): {}.\n", index_list(&f.not_run));
+        let _ = writeln!(
+            s,
+            "Not run (the run was stopped — `--max-minutes`, SIGINT or SIGTERM — before they \
+             started, or their shard was not merged; `railwear run … --resume` runs them): \
+             {}.\n",
+            index_list(&f.not_run)
+        );
     }
     let others = (planned as usize).saturating_sub(run + f.not_run.len());
     if others > 0 {

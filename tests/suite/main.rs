@@ -28,6 +28,7 @@ mod planner_mirror;
 mod planner_payload;
 mod planner_report;
 mod planner_reproduces_simulation;
+mod planner_resume;
 mod planner_seizure;
 mod planner_step_check;
 mod planner_tables;

@@ -62,8 +62,8 @@ fn done(result: &PlanResult) -> Vec<&railwear::planner::record::SampleOutput> {
         .collect()
 }
 
-/// 1 and 2 worker threads, and two shards merged, give the same bytes in every file; the
-/// wear did something (the leading wheels lose flange thickness).
+/// 1 and 2 worker threads, and two shards merged, give the same bytes in every file
+/// (`summary.md` included); the wear did something (the leading wheels lose flange thickness).
 #[test]
 fn threads_and_shards_give_identical_reports() {
     let s = scenario();
@@ -81,11 +81,10 @@ fn threads_and_shards_give_identical_reports() {
         .collect();
     let merged = merge_results(shards).unwrap();
     let m = report_bytes(&merged, "merged");
+    // Every file, the summary with its solve counts too: the counts are those of the
+    // trajectory steps the samples read, from the records (issue 20), not the shards' sums.
+    assert_eq!(a.keys().collect::<Vec<_>>(), m.keys().collect::<Vec<_>>());
     for (name, bytes) in &a {
-        if name == "summary.md" {
-            // The summary names the shard ("1/1" against "merged").
-            continue;
-        }
         assert!(
             bytes == &m[name],
             "{name} differs between one run and merged shards"

@@ -213,6 +213,7 @@ fn record(s: u32) -> SampleRecord {
         } else {
             SampleOutcome::Done(output(s))
         },
+        reads: Vec::new(),
     }
 }
 
@@ -617,6 +618,7 @@ fn workshop_load_on_a_small_hand_made_case() {
             turnings,
             ..Default::default()
         }),
+        reads: Vec::new(),
     };
     result.records = vec![
         sample(0, days.iter().map(|&(d, w)| turn(d, w)).collect()),
@@ -949,7 +951,7 @@ fn the_summary_states_the_numerical_error_of_a_step_check() {
         ],
     };
     let forecast = Forecast::fold(&result).unwrap();
-    let summary = summary_markdown(&result, &forecast, &[], Some(&check));
+    let summary = summary_markdown(&forecast, &[], Some(&check));
     assert!(
         summary.contains(
             "| Sd mean of tram/axle1/a | 29.470 mm | 29.660 mm | 0.380 mm | 0.940 mm | 0.40 |"
