@@ -40,6 +40,7 @@ mod profile_standard;
 mod profile_update_invariant;
 mod profile_wear_ops;
 mod simulate;
+mod slurm_scripts;
 mod standard_profiles_seed;
 mod track_cli;
 mod track_irregularity;
