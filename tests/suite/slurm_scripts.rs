@@ -111,7 +111,11 @@ fn submit_queues_the_array_then_a_merge_after_it() {
     let scenario = dir.join("scenario.toml");
     std::fs::write(&scenario, "").unwrap();
     let out = dir.join("out");
-    let path = format!("{}:{}", dir.display(), std::env::var("PATH").unwrap_or_default());
+    let path = format!(
+        "{}:{}",
+        dir.display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
     let mut c = clean(Command::new(script("submit")));
     c.env("PATH", path)
         .args(["-n", "3", "-c", "2", "-s", "--time=10", "-o"])
@@ -172,7 +176,11 @@ fn submit_names_a_missing_or_wrong_argument_and_submits_nothing() {
     let scenario = dir.join("scenario.toml");
     std::fs::write(&scenario, "").unwrap();
     std::fs::create_dir_all(dir.join("used/shard-1")).unwrap();
-    let path = format!("{}:{}", dir.display(), std::env::var("PATH").unwrap_or_default());
+    let path = format!(
+        "{}:{}",
+        dir.display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
     let s = scenario.display().to_string();
     let b = bin.display().to_string();
     let o = dir.join("out").display().to_string();
@@ -181,16 +189,28 @@ fn submit_names_a_missing_or_wrong_argument_and_submits_nothing() {
         (vec!["-o", &o, "-b", &b, &s], "no shard count"),
         (vec!["-n", "3", "-b", &b, &s], "no output folder"),
         (vec!["-n", "3", "-o", &o, "-b", &b], "no scenario file"),
-        (vec!["-n", "3", "-o", &o, "-b", &b, "nowhere.toml"], "nowhere.toml"),
+        (
+            vec!["-n", "3", "-o", &o, "-b", &b, "nowhere.toml"],
+            "nowhere.toml",
+        ),
         (vec!["-n", "0", "-o", &o, "-b", &b, &s], "got '0'"),
-        (vec!["-n", "3", "-c", "x", "-o", &o, "-b", &b, &s], "got 'x'"),
-        (vec!["-n", "3", "-o", &o, "-b", "/no/railwear", &s], "/no/railwear"),
+        (
+            vec!["-n", "3", "-c", "x", "-o", &o, "-b", &b, &s],
+            "got 'x'",
+        ),
+        (
+            vec!["-n", "3", "-o", &o, "-b", "/no/railwear", &s],
+            "/no/railwear",
+        ),
         (vec!["-n", "3", "-o", &used, "-b", &b, &s], "exists already"),
         (
             vec!["-n", "3", "-o", &o, "-b", &b, &s, "--", "--shard", "1/2"],
             "must not contain --shard",
         ),
-        (vec!["-n", "3", "-o", &o, "-b", &b, "--bogus", &s], "--bogus"),
+        (
+            vec!["-n", "3", "-o", &o, "-b", &b, "--bogus", &s],
+            "--bogus",
+        ),
         (vec!["-n"], "needs a value"),
     ];
     for (args, want) in cases {
@@ -198,7 +218,11 @@ fn submit_names_a_missing_or_wrong_argument_and_submits_nothing() {
         let out = c.env("PATH", &path).args(&args).output().unwrap();
         assert_eq!(out.status.code(), Some(2), "{args:?}: {}", text(&out));
         let err = String::from_utf8_lossy(&out.stderr);
-        assert!(err.contains(want), "{args:?}: wanted {want:?}: {}", text(&out));
+        assert!(
+            err.contains(want),
+            "{args:?}: wanted {want:?}: {}",
+            text(&out)
+        );
     }
     let calls = std::fs::read_dir(&dir)
         .unwrap()
@@ -241,13 +265,20 @@ fn an_array_task_runs_its_own_shard() {
     assert_eq!(o.status.code(), Some(5), "{}", text(&o));
     std::fs::remove_file(&record).unwrap();
     for (task, want) in [
-        (None, "submit this script as a job array, sbatch --array=1-3"),
+        (
+            None,
+            "submit this script as a job array, sbatch --array=1-3",
+        ),
         (Some("4"), "outside 1..3"),
         (Some("0"), "outside 1..3"),
     ] {
         let o = run(task, "0");
         assert_eq!(o.status.code(), Some(2), "{task:?}: {}", text(&o));
-        assert!(String::from_utf8_lossy(&o.stderr).contains(want), "{}", text(&o));
+        assert!(
+            String::from_utf8_lossy(&o.stderr).contains(want),
+            "{}",
+            text(&o)
+        );
         assert!(!record.exists(), "{task:?}: railwear was run");
     }
     std::fs::remove_dir_all(&dir).ok();
@@ -277,7 +308,8 @@ fn the_merge_takes_every_shard_or_names_the_missing_one() {
     let o = run();
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
     assert!(
-        String::from_utf8_lossy(&o.stderr).contains("1 of 3 shards have no partial.json under out (shard 2)"),
+        String::from_utf8_lossy(&o.stderr)
+            .contains("1 of 3 shards have no partial.json under out (shard 2)"),
         "{}",
         text(&o)
     );
