@@ -75,7 +75,7 @@ pub enum Command {
     Validate(validate::ValidateArgs),
     /// The Monte Carlo fleet forecast of a scenario (default: the bundled Florence T1
     /// scenario into reports/default): wheel and rail profile manifolds, maintenance
-    /// measures, time to limit, workshop load, summary.md.
+    /// measures, time to limit, workshop load, summary.md and report.html.
     Run(run::RunArgs),
     /// Merge the partial results of `railwear run --shard K/N` runs (e.g. a Slurm job
     /// array) into the report one run gives, bit for bit.

@@ -3,6 +3,7 @@
 //! [`tables`].
 
 pub mod contact_plot;
+pub mod html_report;
 pub mod network_plot;
 pub mod operation_tables;
 pub mod output;

@@ -1,12 +1,14 @@
 //! The forecast output folder: [`write_forecast`] folds a [`PlanResult`] and writes every
 //! table ([`super::planner_tables`], Parquet + CSV), every plot ([`super::planner_plots`],
-//! SVG) and `summary.md` ([`super::planner_summary`]) into an [`OutputDir`] being prepared;
-//! the caller commits it.
+//! SVG), `summary.md` ([`super::planner_summary`]) and `report.html` (the summary, the plots
+//! and the worst wheels and rails as one self-contained page, [`super::html_report`]) into
+//! an [`OutputDir`] being prepared; the caller commits it.
 //!
 //! Determinism: nothing written depends on the clock, the thread count or the order of the
 //! records (the fold sorts by sample), and no wall time is written, so the same result — or
 //! the merge of its shards — gives identical bytes in every file.
 
+use super::html_report::{report_html, HtmlReportError, PlotSvg, REPORT_FILE};
 use super::output::{OutputDir, OutputError};
 use super::planner_plots::write_forecast_plots;
 use super::planner_summary::summary_markdown;
@@ -31,10 +33,12 @@ pub enum ReportError {
     Plot(#[from] PlotError),
     #[error(transparent)]
     Output(#[from] OutputError),
+    #[error(transparent)]
+    Html(#[from] HtmlReportError),
 }
 
 /// Writes the whole forecast of `result` into `dir`; returns the names of the files written,
-/// in the order the summary lists them (tables, plots, the summary last).
+/// in the order the summary lists them (tables, plots, then the summary and the HTML page).
 pub fn write_forecast(dir: &OutputDir, result: &PlanResult) -> Result<Vec<String>, ReportError> {
     let forecast = Forecast::fold(result)?;
     write_folded(dir, result, &forecast, None)
@@ -54,9 +58,19 @@ pub fn write_folded(
         .iter()
         .flat_map(|t| [format!("{}.parquet", t.name), format!("{}.csv", t.name)])
         .collect();
-    files.extend(write_forecast_plots(&dir.file(""), forecast)?);
+    let plot_names = write_forecast_plots(&dir.file(""), forecast)?;
+    files.extend(plot_names.iter().cloned());
     files.push(SUMMARY_FILE.to_string());
+    files.push(REPORT_FILE.to_string());
     let text = summary_markdown(result, forecast, &files, check);
     dir.write(SUMMARY_FILE, text.as_bytes())?;
+    // The page inlines the plot files as written, so it shows exactly what the folder holds.
+    let plots = plot_names
+        .iter()
+        .filter(|name| name.ends_with(".svg"))
+        .map(|name| PlotSvg::read(&dir.file(""), name))
+        .collect::<Result<Vec<_>, _>>()?;
+    let html = report_html(result, forecast, &text, &plots, &files);
+    dir.write(REPORT_FILE, html.as_bytes())?;
     Ok(files)
 }

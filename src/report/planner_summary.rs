@@ -582,8 +582,8 @@ fn sci(x: f64) -> String {
     format!("{x:.1e}")
 }
 
-/// One line about a file of the folder.
-fn describe(name: &str) -> &'static str {
+/// One line about a file of the folder (empty for a name it does not know).
+pub fn describe_file(name: &str) -> &'static str {
     let stem = name.split('.').next().unwrap_or(name);
     if name.ends_with(".svg") || name.ends_with(".png") {
         return match stem {
@@ -598,6 +598,10 @@ fn describe(name: &str) -> &'static str {
     }
     match stem {
         "summary" => "this page",
+        "report" => {
+            "this summary, the plots and sortable tables of the worst wheels and rails \
+                     as one self-contained web page"
+        }
         "wheel_manifold" => "wheel depth manifolds per class, snapshot and grid point",
         "rail_manifold" => "rail depth manifolds per rail, snapshot and grid point",
         "wheel_measures" => "Sd, Sh, qR, diameter, radius loss per sample, wheel and snapshot",
@@ -624,11 +628,11 @@ fn files_section(s: &mut String, files: &[String]) {
             .filter(|csv| files.get(k + 1) == Some(csv));
         match csv {
             Some(csv) => {
-                let _ = writeln!(s, "- `{name}`, `{csv}` — {}", describe(name));
+                let _ = writeln!(s, "- `{name}`, `{csv}` — {}", describe_file(name));
                 k += 2;
             }
             None => {
-                let _ = writeln!(s, "- `{name}` — {}", describe(name));
+                let _ = writeln!(s, "- `{name}` — {}", describe_file(name));
                 k += 1;
             }
         }

@@ -39,6 +39,7 @@ mod profile_properties;
 mod profile_standard;
 mod profile_update_invariant;
 mod profile_wear_ops;
+mod report_html;
 mod simulate;
 mod standard_profiles_seed;
 mod track_cli;

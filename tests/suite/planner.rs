@@ -86,6 +86,15 @@ fn threads_and_shards_give_identical_reports() {
             // The summary names the shard ("1/1" against "merged").
             continue;
         }
+        if name == "report.html" {
+            // Its summary part renders summary.md; the plots, tables and links must agree.
+            let page = |b: &[u8]| common::html_without_summary(std::str::from_utf8(b).unwrap());
+            assert!(
+                page(bytes) == page(&m[name]),
+                "report.html differs between one run and merged shards outside its summary"
+            );
+            continue;
+        }
         assert!(
             bytes == &m[name],
             "{name} differs between one run and merged shards"

@@ -672,6 +672,7 @@ fn writing_the_same_result_twice_gives_identical_bytes() {
         assert!(a.contains_key(plot), "{plot}");
         assert!(text(&a, plot).starts_with("<svg"), "{plot}");
     }
+    assert!(text(&a, "report.html").starts_with("<!DOCTYPE html>"));
     let summary = text(&a, "summary.md");
     for f in a.keys() {
         assert!(summary.contains(&format!("`{f}`")), "{f} not listed");

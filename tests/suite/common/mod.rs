@@ -304,3 +304,18 @@ pub fn one_sample(seed: u64) -> railwear::planner::engine::PlanOptions {
         progress: Default::default(),
     }
 }
+
+/// A forecast's `report.html` without its summary part (`<section id="summary">…</section>`,
+/// `summary.md` rendered): what must be identical between a run and the merge of its shards,
+/// whose `summary.md` names the shard and sums the shards' cache counts.
+pub fn html_without_summary(html: &str) -> String {
+    let start = html
+        .find("<section id=\"summary\">")
+        .expect("report.html has a summary section");
+    let end = start
+        + html[start..]
+            .find("</section>")
+            .expect("the summary section is closed")
+        + "</section>".len();
+    format!("{}{}", &html[..start], &html[end..])
+}
