@@ -40,6 +40,7 @@ mod profile_properties;
 mod profile_standard;
 mod profile_update_invariant;
 mod profile_wear_ops;
+mod report_html;
 mod simulate;
 mod slurm_scripts;
 mod standard_profiles_seed;
