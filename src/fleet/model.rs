@@ -23,6 +23,14 @@ const DIAMETER_RANGE_MM: (f64, f64) = (300.0, 1250.0);
 /// Most axle positions of one vehicle: articulated trams have up to 8 bogies (16 axles).
 const MAX_AXLES: u32 = 32;
 
+/// Most vehicles of one fleet file (listed and in series together): a national operator's
+/// whole rolling stock is of the order of 10⁴–10⁵ vehicles, and every vehicle is simulated
+/// wheel by wheel. A plausibility bound that keeps a typo in a series count from allocating
+/// billions of vehicles.
+pub const MAX_FLEET_VEHICLES: u64 = 100_000;
+/// Widest zero-padded vehicle number of a series: a `u32` has at most 10 digits.
+const MAX_SERIES_DIGITS: usize = 10;
+
 /// Rated payload and the distribution of the fraction on board.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Payload {
@@ -190,6 +198,21 @@ fn build(spec: &FleetSpec, base: &Path, label: &Path) -> Result<Fleet, FleetErro
         types: &vehicle_types,
         classes: &wheel_classes,
     };
+    let mut total = spec.vehicles.len() as u64;
+    for (i, s) in spec.vehicle_series.iter().enumerate() {
+        total = total.saturating_add(u64::from(s.count));
+        if total > MAX_FLEET_VEHICLES {
+            return Err(FleetError::value(
+                format!("vehicle_series[{i}].count"),
+                f64::from(s.count),
+                "",
+                format!(
+                    "the fleet would have {total} vehicles or more; at most \
+                    {MAX_FLEET_VEHICLES} are accepted"
+                ),
+            ));
+        }
+    }
     let mut vehicles = Vec::new();
     for (i, v) in spec.vehicles.iter().enumerate() {
         let key = format!("vehicle[{i}]");
@@ -444,6 +467,26 @@ fn series_vehicles(s: &VehicleSeriesSpec, key: &str) -> Result<Vec<VehicleSpec>,
             0.0,
             "",
             "a series needs at least one vehicle",
+        ));
+    }
+    if s.digits > MAX_SERIES_DIGITS {
+        return Err(FleetError::value(
+            format!("{key}.digits"),
+            s.digits as f64,
+            "",
+            format!("vehicle numbers have at most {MAX_SERIES_DIGITS} digits"),
+        ));
+    }
+    if s.first.checked_add(s.count - 1).is_none() {
+        return Err(FleetError::value(
+            format!("{key}.first"),
+            f64::from(s.first),
+            "",
+            format!(
+                "with count = {} the last vehicle number exceeds {}",
+                s.count,
+                u32::MAX
+            ),
         ));
     }
     Ok((0..s.count)

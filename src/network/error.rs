@@ -106,6 +106,17 @@ pub enum NetworkError {
         key: String,
         source: Box<MeasuredFileError>,
     },
+    #[error(
+        "{key}: the network's sections make {pieces} pieces of constant curvature with this \
+        one, more than {max} (transitions are cut into pieces of at most 1 m; that many is \
+        {max_km} km of transition curves)"
+    )]
+    TooManyPieces {
+        key: String,
+        pieces: f64,
+        max: usize,
+        max_km: f64,
+    },
 }
 
 impl NetworkError {

@@ -15,7 +15,7 @@ use petgraph::graph::{DiGraph, EdgeIndex, NodeIndex};
 use petgraph::visit::EdgeRef;
 
 use super::error::{NetworkError, NetworkFileError, RouteError};
-use super::pieces::{section_pieces, Piece};
+use super::pieces::{piece_count, section_pieces, Piece, MAX_NETWORK_PIECES};
 use super::spec::{
     FrictionClass, LubricationKind, NetworkSpec, NodeKind, RailSpec, RailSteel, SectionEntrySpec,
     TrackLayout,
@@ -402,6 +402,7 @@ fn build(spec: &NetworkSpec, base: &Path, label: &Path) -> Result<Network, Netwo
         node_ids.insert(n.id.clone(), index);
     }
     let mut profiles = ProfileChecks::default();
+    let mut pieces = 0.0;
     let mut sections = Vec::with_capacity(spec.sections.len());
     let mut section_ids: HashMap<String, usize> = HashMap::new();
     for (i, entry) in spec.sections.iter().enumerate() {
@@ -414,7 +415,14 @@ fn build(spec: &NetworkSpec, base: &Path, label: &Path) -> Result<Network, Netwo
                 first_key: format!("section[{first}].id"),
             });
         }
-        let section = build_section(spec, entry, &key, &node_ids, base, &mut profiles)?;
+        let section = build_section(
+            spec,
+            entry,
+            &key,
+            &node_ids,
+            base,
+            (&mut profiles, &mut pieces),
+        )?;
         section_ids.insert(entry.id.clone(), i);
         sections.push(section);
     }
@@ -479,7 +487,7 @@ fn build_section(
     key: &str,
     node_ids: &HashMap<String, NodeIndex>,
     base: &Path,
-    profiles: &mut ProfileChecks,
+    (profiles, pieces_so_far): (&mut ProfileChecks, &mut f64),
 ) -> Result<TrackSection, NetworkError> {
     let from = node_of(&format!("{key}.from"), &entry.from, node_ids)?;
     let to = node_of(&format!("{key}.to"), &entry.to, node_ids)?;
@@ -520,6 +528,15 @@ fn build_section(
     if geometry.length_m() <= 0.0 {
         return Err(NetworkError::ZeroLength {
             key: key.to_string(),
+        });
+    }
+    *pieces_so_far += piece_count(&geometry);
+    if *pieces_so_far > MAX_NETWORK_PIECES as f64 {
+        return Err(NetworkError::TooManyPieces {
+            key: format!("{key}.geometry"),
+            pieces: *pieces_so_far,
+            max: MAX_NETWORK_PIECES,
+            max_km: MAX_NETWORK_PIECES as f64 * super::pieces::TRANSITION_PIECE_M / 1000.0,
         });
     }
     let rails = [

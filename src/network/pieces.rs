@@ -15,6 +15,25 @@ use crate::track::{ElementKind, Section};
 /// bins only for R ≥ 250 m, where a 1 m piece of a 50 m transition changes κ by < 0.1 1/km).
 pub const TRANSITION_PIECE_M: f64 = 1.0;
 
+/// Most pieces a whole network may have: 10⁶ pieces are 1000 km of transition curves (or a
+/// million straights and arcs), far beyond any network modelled element by element, and
+/// 32 MB of pieces. A plausibility bound: it keeps a typo in a transition's length from
+/// becoming an allocation of terabytes.
+pub const MAX_NETWORK_PIECES: usize = 1_000_000;
+
+/// How many pieces [`section_pieces`] cuts `section` into, as a float (no overflow however
+/// long the transitions).
+pub fn piece_count(section: &Section) -> f64 {
+    section
+        .elements()
+        .iter()
+        .map(|e| match e.kind {
+            ElementKind::Straight | ElementKind::Arc => 1.0,
+            ElementKind::Transition => (e.length_m / TRANSITION_PIECE_M).ceil().max(1.0),
+        })
+        .sum()
+}
+
 /// A length of track with constant signed curvature and cant.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Piece {

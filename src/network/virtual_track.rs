@@ -47,6 +47,11 @@ const NO_CANT_M: f64 = 0.5e-3;
 /// (10–40, 50–80, 90–120, 130–160); 200 mm is the largest cant accepted by the track module.
 pub const DEFAULT_CANT_EDGES_MM: [f64; 6] = [0.0, 40.0, 80.0, 120.0, 160.0, 200.0];
 
+/// Most equal-width curvature bins: a virtual track is a short list of classes (seed 002
+/// Table 1 has about a dozen); a thousand already gives bins with a handful of curves each.
+/// A bound on the work and memory of the binning, not a model.
+pub const MAX_CLASSES: usize = 1000;
+
 /// How to build the classes.
 #[derive(Debug, Clone, PartialEq)]
 pub struct VirtualTrackOptions {
@@ -74,6 +79,8 @@ impl Default for VirtualTrackOptions {
 pub enum VirtualTrackError {
     #[error("--classes = {0}: at least one curve class is needed")]
     NoClasses(usize),
+    #[error("--classes = {0}: at most {MAX_CLASSES} curve classes")]
+    TooManyClasses(usize),
     #[error("radius edges must be positive, finite and increasing (m); got {0:?}")]
     BadRadiusEdges(Vec<f64>),
     #[error("cant edges must start at 0 and increase (mm); got {0:?}")]
@@ -295,6 +302,9 @@ fn curvature_edges(
     }
     if options.classes == 0 {
         return Err(VirtualTrackError::NoClasses(0));
+    }
+    if options.classes > MAX_CLASSES {
+        return Err(VirtualTrackError::TooManyClasses(options.classes));
     }
     let straight = 1.0 / STRAIGHT_RADIUS_M;
     let curved = samples

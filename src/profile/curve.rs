@@ -18,6 +18,15 @@ pub const MIN_POINTS: usize = 8;
 /// resolution, far above rounding of mm-valued files).
 pub const DUPLICATE_DISTANCE_M: f64 = 1e-7;
 
+/// Work allowed to the self-intersection sweep of [`Profile::new`]: this many segment pairs
+/// per point, plus [`SWEEP_PAIRS_BASE`]. A wheel or rail profile overlaps itself laterally
+/// only where its flange or head overhangs, so the sweep meets a few pairs per segment (a
+/// measured profile of 10⁴ points: ~10⁵ pairs); a polyline that zigzags across its whole
+/// width meets n²/2 (10⁵ points: 5·10⁹ pairs, minutes) and is refused instead.
+pub const SWEEP_PAIRS_PER_POINT: usize = 1000;
+/// See [`SWEEP_PAIRS_PER_POINT`].
+pub const SWEEP_PAIRS_BASE: usize = 1_000_000;
+
 /// A profile point's coordinates by their names in the profile frame: the points are
 /// `nalgebra::Vector2` values (for the geometry's vector algebra) whose `x` is the lateral
 /// y and whose `y` is the vertical z. Code outside the geometry reads them by these names.
@@ -71,8 +80,20 @@ impl Profile {
     /// neighbours, no self-intersection. Points are `(y, z)` in metres.
     pub fn new(kind: ProfileKind, points: Vec<Vector2<f64>>) -> Result<Self, GeometryError> {
         let arc_length = checked_arc_length(&points)?;
-        if let Some((first, second)) = find_self_intersection(&points) {
-            return Err(GeometryError::SelfIntersection { first, second });
+        let budget = SWEEP_PAIRS_PER_POINT
+            .saturating_mul(points.len())
+            .saturating_add(SWEEP_PAIRS_BASE);
+        match sweep_self_intersection(&points, budget) {
+            Ok(None) => {}
+            Ok(Some((first, second))) => {
+                return Err(GeometryError::SelfIntersection { first, second })
+            }
+            Err(pairs) => {
+                return Err(GeometryError::Convoluted {
+                    points: points.len(),
+                    pairs,
+                })
+            }
         }
         Ok(Self::from_parts(kind, points, arc_length))
     }
@@ -449,6 +470,16 @@ fn checked_arc_length(points: &[Vector2<f64>]) -> Result<Vec<f64>, GeometryError
 /// the segments (O(n log n) for a profile whose segments overlap laterally only a few at a
 /// time, which holds even with an overhanging flange).
 pub fn find_self_intersection(points: &[Vector2<f64>]) -> Option<(usize, usize)> {
+    sweep_self_intersection(points, usize::MAX).unwrap_or(None)
+}
+
+/// [`find_self_intersection`] that gives up after examining `max_pairs` pairs of segments
+/// (`Err` with the pairs examined).
+fn sweep_self_intersection(
+    points: &[Vector2<f64>],
+    max_pairs: usize,
+) -> Result<Option<(usize, usize)>, usize> {
+    let mut examined = 0usize;
     let n_seg = points.len().saturating_sub(1);
     let lateral_range = |i: usize| {
         let (a, b) = (points[i].x, points[i + 1].x);
@@ -463,6 +494,10 @@ pub fn find_self_intersection(points: &[Vector2<f64>]) -> Option<(usize, usize)>
             if lateral_range(j).0 > max_i {
                 break;
             }
+            examined += 1;
+            if examined > max_pairs {
+                return Err(examined);
+            }
             if i.abs_diff(j) <= 1 {
                 continue;
             }
@@ -472,7 +507,7 @@ pub fn find_self_intersection(points: &[Vector2<f64>]) -> Option<(usize, usize)>
             }
         }
     }
-    hits
+    Ok(hits)
 }
 
 fn cross(a: Vector2<f64>, b: Vector2<f64>) -> f64 {

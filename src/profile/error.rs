@@ -28,6 +28,12 @@ pub enum GeometryError {
         mm) exceeds what the local curvature allows; use smaller steps or more smoothing"
     )]
     Fold { index: usize, depth_mm: f64 },
+    #[error(
+        "the {points} points zigzag across each other laterally: the self-intersection check \
+        gave up after {pairs} pairs of overlapping segments (a wheel or rail profile overlaps \
+        itself only at an overhanging flange or head)"
+    )]
+    Convoluted { points: usize, pairs: usize },
     #[error("{what} must be positive, got {value}")]
     NonPositive { what: &'static str, value: f64 },
 }

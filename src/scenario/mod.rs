@@ -40,10 +40,20 @@ use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
 
 use crate::fleet::{ClassVariation, Fleet, FleetFileError};
+use crate::network::virtual_track::MAX_CLASSES;
 use crate::network::{Network, NetworkFileError, RouteError, Traversal, VirtualTrackOptions};
 use crate::operation::{
     sample_fleet, OperationError, OperationModel, PassageAccount, SampleSettings, VehicleHistory,
 };
+
+/// Longest horizon, days: 1000 years, the planner's 12 000 report months
+/// (`planner::aggregate::MAX_MONTHS` of 365.25/12 days). A rail or wheel forecast beyond a
+/// century is already an extrapolation; the bound keeps a typo from planning forever.
+pub const MAX_HORIZON_DAYS: u64 = 365_250;
+
+/// Most Monte Carlo samples: the bundled forecast runs 15 in minutes; 10⁵ samples are weeks
+/// of computing on a workstation and their records gigabytes. A plausibility bound.
+pub const MAX_SAMPLES: u32 = 100_000;
 
 /// A scenario file as written.
 #[derive(Debug, Clone, Deserialize)]
@@ -218,13 +228,31 @@ impl Scenario {
         base: &Path,
         label: &Path,
     ) -> Result<Self, ScenarioError> {
-        if spec.run.horizon_days == 0 {
+        if spec.run.horizon_days == 0 || spec.run.horizon_days > MAX_HORIZON_DAYS {
             return Err(ScenarioError::Value {
                 path: label.to_path_buf(),
                 key: "run.horizon_days",
-                value: "0".into(),
-                reason: "the horizon must be at least one day",
+                value: spec.run.horizon_days.to_string(),
+                reason: "the horizon must be from one day to 365 250 days (1000 years)",
             });
+        }
+        if spec.run.samples > MAX_SAMPLES {
+            return Err(ScenarioError::Value {
+                path: label.to_path_buf(),
+                key: "run.samples",
+                value: spec.run.samples.to_string(),
+                reason: "at most 100 000 Monte Carlo samples",
+            });
+        }
+        if let Some(n) = spec.virtual_track.as_ref().and_then(|v| v.classes) {
+            if !(1..=MAX_CLASSES).contains(&n) {
+                return Err(ScenarioError::Value {
+                    path: label.to_path_buf(),
+                    key: "virtual_track.classes",
+                    value: n.to_string(),
+                    reason: "give 1 to 1000 curve classes",
+                });
+            }
         }
         let planner = crate::scenario::planner_settings::PlannerSettings::from_spec(
             &spec.planner.clone().unwrap_or_default(),

@@ -266,11 +266,13 @@ impl LoadModel {
                 ));
             }
         }
-        if !(t.sample_step_m.is_finite() && t.sample_step_m > 0.0 && t.sample_step_m <= 5.0) {
+        // From 1 cm (about a contact patch's length; finer steps repeat the same contact and
+        // 1e-300 m would ask for 10³⁰⁰ samples) to 5 m.
+        if !(t.sample_step_m.is_finite() && t.sample_step_m >= 0.01 && t.sample_step_m <= 5.0) {
             return Err((
                 "loads.sample_step_m",
                 t.sample_step_m.to_string(),
-                "must lie in (0, 5] m".into(),
+                "must lie in [0.01, 5] m".into(),
             ));
         }
         Ok(())

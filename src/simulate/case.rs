@@ -95,6 +95,17 @@ pub enum CaseLocalModel {
 /// Largest accepted `payload_kg` (kg).
 const MAX_PAYLOAD_KG: f64 = 1e6;
 
+/// Accepted `wear.sample_step_m`, m: from 1 cm (about a contact patch's length; finer steps
+/// repeat the same contact) to 5 m (the planner's own bound). Plausibility bounds: a step of
+/// 1e-300 m would ask for 10³⁰⁰ samples.
+const SAMPLE_STEP_RANGE_M: (f64, f64) = (0.01, 5.0);
+/// Largest `run.wheel_km`, km: ten times a long wheelset life (≈ 10⁶ km). A bound on the
+/// number of wear steps, not a model.
+const MAX_WHEEL_KM: f64 = 1e7;
+/// Largest `run.rail_mgt`, MGT: a rail's life is of the order of 10³ MGT; 10⁵ bounds the
+/// number of wear steps, not a model.
+const MAX_RAIL_MGT: f64 = 1e5;
+
 /// One friction state of the load collective.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -293,7 +304,14 @@ impl CaseSpec {
         for (i, c) in self.wheel_classes.iter().enumerate() {
             positive(&format!("wheel_class[{i}].weight"), c.weight)?;
         }
-        positive("wear.sample_step_m", self.wear.sample_step_m)?;
+        let step = self.wear.sample_step_m;
+        if !(SAMPLE_STEP_RANGE_M.0..=SAMPLE_STEP_RANGE_M.1).contains(&step) {
+            return Err(invalid(
+                "wear.sample_step_m",
+                step,
+                "must lie between 0.01 and 5 m",
+            ));
+        }
         if let Some([a, b]) = self.wear.window_m {
             if !(a.is_finite() && b > a) {
                 return Err(invalid(
@@ -315,16 +333,17 @@ impl CaseSpec {
                 message: e.to_string(),
             })?;
         }
-        let needs = |key: &str, v: Option<f64>| match v {
+        let needs = |key: &str, v: Option<f64>, max: f64| match v {
+            Some(x) if x > max => Err(invalid(key, x, &format!("must be at most {max:e}"))),
             Some(x) => positive(key, x),
             None => Err(invalid(key, f64::NAN, "is needed by this run mode")),
         };
         match self.run.mode {
-            RunMode::Wheel => needs("run.wheel_km", self.run.wheel_km)?,
-            RunMode::Rail => needs("run.rail_mgt", self.run.rail_mgt)?,
+            RunMode::Wheel => needs("run.wheel_km", self.run.wheel_km, MAX_WHEEL_KM)?,
+            RunMode::Rail => needs("run.rail_mgt", self.run.rail_mgt, MAX_RAIL_MGT)?,
             RunMode::Combined => {
-                needs("run.wheel_km", self.run.wheel_km)?;
-                needs("run.rail_mgt", self.run.rail_mgt)?;
+                needs("run.wheel_km", self.run.wheel_km, MAX_WHEEL_KM)?;
+                needs("run.rail_mgt", self.run.rail_mgt, MAX_RAIL_MGT)?;
             }
         }
         Ok(())

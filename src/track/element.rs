@@ -52,6 +52,17 @@ pub const MAX_GAUGE_WIDENING_MM: f64 = 35.0;
 /// 1700 mm (above the broadest, 1676 mm Indian gauge).
 pub const GAUGE_RANGE_MM: (f64, f64) = (500.0, 1700.0);
 
+/// Longest accepted element, m. The longest straight track in service, across the Nullarbor
+/// Plain (Trans-Australian Railway), is 478 km (Wikipedia, "Trans-Australian Railway"); twice
+/// that, rounded up, is a plausibility bound, not a model. It keeps a typo such as `1e300`
+/// from reaching the geometry, whose quadrature and transition pieces grow with the length.
+pub const MAX_ELEMENT_LENGTH_M: f64 = 1.0e6;
+
+/// Most full turns one curved element may make. A spiral (helical) loop turns the line once
+/// (e.g. the Brusio spiral viaduct, 360°); ten turns is a plausibility bound. The geometry's
+/// quadrature uses one panel per 0.25 rad of turning, so this bounds its work per element.
+pub const MAX_ELEMENT_TURNS: f64 = 10.0;
+
 /// Rail inclination as "1 in n": n from 10 (steeper than any used; 1:20 and 1:40 are usual)
 /// to infinity (upright rails, written `inf`).
 pub const MIN_RAIL_INCLINATION_ONE_IN: f64 = 10.0;
@@ -248,6 +259,7 @@ impl SectionSpec {
         let mut elements = Vec::with_capacity(self.elements.len());
         let mut s = 0.0;
         for (index, spec) in self.elements.iter().enumerate() {
+            check_turning(index, spec, curvature[index])?;
             let inclination = spec
                 .rail_inclination_one_in()
                 .unwrap_or(self.rail_inclination_one_in);
@@ -586,6 +598,14 @@ fn check_element(index: usize, spec: &ElementSpec) -> Result<(), SectionError> {
             value: length,
         });
     }
+    if length > MAX_ELEMENT_LENGTH_M {
+        return Err(SectionError::TooLong {
+            index,
+            kind,
+            value: length,
+            max_m: MAX_ELEMENT_LENGTH_M,
+        });
+    }
     if let Some(n) = spec.rail_inclination_one_in() {
         if n.is_nan() || n < MIN_RAIL_INCLINATION_ONE_IN {
             return Err(SectionError::SectionValueOutOfRange {
@@ -644,6 +664,28 @@ fn check_element(index: usize, spec: &ElementSpec) -> Result<(), SectionError> {
             Ok(())
         }
     }
+}
+
+/// Refuses an element that turns the track more than [`MAX_ELEMENT_TURNS`] full turns (its
+/// largest curvature times its length bounds the turning from above).
+fn check_turning(
+    index: usize,
+    spec: &ElementSpec,
+    curvature: [f64; 2],
+) -> Result<(), SectionError> {
+    let curvature_per_m = curvature[0].abs().max(curvature[1].abs());
+    let turns = curvature_per_m * spec.length_m() / std::f64::consts::TAU;
+    if turns > MAX_ELEMENT_TURNS {
+        return Err(SectionError::TooMuchTurning {
+            index,
+            kind: spec.kind_name(),
+            length_m: spec.length_m(),
+            curvature_per_m,
+            turns,
+            max_turns: MAX_ELEMENT_TURNS,
+        });
+    }
+    Ok(())
 }
 
 fn check_finite(

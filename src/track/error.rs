@@ -113,6 +113,29 @@ pub enum SectionError {
         before_mm: f64,
         after_mm: f64,
     },
+    #[error(
+        "element {index} ({kind}): length_m = {value:e} m is longer than {max_m} m (1000 km, \
+        about twice the longest straight track in service); a typo?"
+    )]
+    TooLong {
+        index: usize,
+        kind: &'static str,
+        value: f64,
+        max_m: f64,
+    },
+    #[error(
+        "element {index} ({kind}): length_m = {length_m} m at a curvature of up to \
+        {curvature_per_m} 1/m turns the track {turns:.1} full turns; at most {max_turns} are \
+        plausible (a spiral loop turns once)"
+    )]
+    TooMuchTurning {
+        index: usize,
+        kind: &'static str,
+        length_m: f64,
+        curvature_per_m: f64,
+        turns: f64,
+        max_turns: f64,
+    },
     #[error("{key} = {value} {unit} is outside the plausible range {min}..={max} {unit}")]
     SectionValueOutOfRange {
         key: &'static str,

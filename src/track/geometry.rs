@@ -215,6 +215,11 @@ impl Section {
         Self::parse(text, Path::new("<text>"))
     }
 
+    /// Parses section text read from `path` (named in errors; nothing is read from it).
+    pub fn from_toml_str_named(text: &str, path: &Path) -> Result<Self, SectionFileError> {
+        Self::parse(text, path)
+    }
+
     /// Reads and validates a section file.
     pub fn load(path: &Path) -> Result<Self, SectionFileError> {
         let text = std::fs::read_to_string(path).map_err(|source| SectionFileError::Io {

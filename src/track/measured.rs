@@ -131,7 +131,8 @@ fn check_spacing(
         step
     };
     let tolerance = 1e-6 * expected.abs() + 1e-6;
-    if step <= 0.0 || (step - expected).abs() > tolerance {
+    // `!(… <= tolerance)` also refuses a step that overflows to infinity (∞ − ∞ is NaN).
+    if !(step > 0.0 && step.is_finite() && (step - expected).abs() <= tolerance) {
         return Err(MeasuredFileError::NonUniformStep {
             path: path.to_path_buf(),
             line,

@@ -58,7 +58,10 @@ pub mod psd;
 pub mod realisation;
 pub mod welch;
 
-pub use element::{ElementSpec, SectionSpec, MAX_CANT_MM, MAX_GAUGE_WIDENING_MM, MIN_RADIUS_M};
+pub use element::{
+    ElementSpec, SectionSpec, MAX_CANT_MM, MAX_ELEMENT_LENGTH_M, MAX_ELEMENT_TURNS,
+    MAX_GAUGE_WIDENING_MM, MIN_RADIUS_M,
+};
 pub use error::{
     IrregularityError, MeasuredFileError, OutOfSection, SectionError, SectionFileError, WelchError,
 };

@@ -286,12 +286,20 @@ fn finish_history(path: &Path, rows: Vec<HistoryRow>) -> Result<ContactHistory, 
             "a history needs at least two distinct distances to define a run length".into(),
         ));
     }
+    let run_length = sample_distances[n - 1] - sample_distances[0];
+    if !run_length.is_finite() {
+        return Err(file_err(format!(
+            "distance_m runs from {} to {}: the run length is not a finite number of metres",
+            sample_distances[0],
+            sample_distances[n - 1]
+        )));
+    }
     let step_of = |k: usize| {
         0.5 * (sample_distances[(k + 1).min(n - 1)] - sample_distances[k.saturating_sub(1)])
     };
     let distance_steps = sample_of_row.iter().map(|&k| step_of(k)).collect();
     Ok(ContactHistory {
-        run_length: sample_distances[n - 1] - sample_distances[0],
+        run_length,
         rows,
         distance_steps,
         sample_of_row,
