@@ -122,19 +122,8 @@ struct Reader {
     seeds: Vec<Vec<u8>>,
     read: ReadFn,
     /// The reader reads the files the input names: an error may name one of those instead
-    /// (any quoted string of the input holding a `/`).
+    /// (its message starts with a file name that the input holds).
     follows: bool,
-}
-
-/// The quoted strings of `text` that hold a `/` (file names as written).
-fn quoted_paths(text: &[u8]) -> Vec<String> {
-    let text = String::from_utf8_lossy(text);
-    text.split('"')
-        .skip(1)
-        .step_by(2)
-        .filter(|s| s.contains('/') && s.len() > 1)
-        .map(str::to_string)
-        .collect()
 }
 
 /// One generated input.
@@ -384,10 +373,10 @@ fn panic_message(p: Box<dyn std::any::Any + Send>) -> String {
 fn check(reader: &Reader, bytes: Vec<u8>) -> Result<bool, TestCaseError> {
     let read = reader.read.clone();
     let len = bytes.len();
-    let mentioned = if reader.follows {
-        quoted_paths(&bytes)
+    let input_text = if reader.follows {
+        String::from_utf8_lossy(&bytes).into_owned()
     } else {
-        Vec::new()
+        String::new()
     };
     let (tx, rx) = mpsc::channel();
     std::thread::Builder::new()
@@ -408,8 +397,10 @@ fn check(reader: &Reader, bytes: Vec<u8>) -> Result<bool, TestCaseError> {
         ))),
         Ok(Ok(Ok(()))) => Ok(true),
         Ok(Ok(Err(message))) => {
-            let named = |n: &String| message.contains(n.as_str());
-            if reader.names.iter().any(named) || mentioned.iter().any(named) {
+            // A followed reference: the message starts with a file name the input holds.
+            let head = message.split(": ").next().unwrap_or("");
+            let referenced = reader.follows && head.contains('/') && input_text.contains(head);
+            if reader.names.iter().any(|n| message.contains(n.as_str())) || referenced {
                 Ok(false)
             } else {
                 Err(TestCaseError::fail(format!(
@@ -841,8 +832,10 @@ fn irregularity_files() {
 
 #[test]
 fn partial_files() {
-    // The parser only (`railwear merge` then merges what it read; see the merge note in
-    // the module docs of `railwear::planner::partial`).
+    // The parser only. `railwear merge` then merges what it read, and `merge_results` of a
+    // file claiming 2³² − 1 samples aborts on the allocation of its `not_run` list (17 GB);
+    // bounding `layout.samples` belongs to the planner (proposed for issue 20, not applied
+    // here), and until then the merge is left out of this property.
     let label = Path::new("fuzz-partial.json");
     let read: ReadFn = Arc::new(move |bytes| {
         parse_partial(label, &text_of(bytes))
