@@ -373,8 +373,22 @@ fn panic_message(p: Box<dyn std::any::Any + Send>) -> String {
 fn check(reader: &Reader, bytes: Vec<u8>) -> Result<bool, TestCaseError> {
     let read = reader.read.clone();
     let len = bytes.len();
+    // The input as written and with TOML's escapes decoded (a mutation may write `\t` into
+    // a file name, which the error then shows as a tab).
     let input_text = if reader.follows {
-        String::from_utf8_lossy(&bytes).into_owned()
+        let raw = String::from_utf8_lossy(&bytes).into_owned();
+        let decoded = [
+            ("\\t", "\t"),
+            ("\\n", "\n"),
+            ("\\r", "\r"),
+            ("\\b", "\u{8}"),
+            ("\\f", "\u{c}"),
+            ("\\\"", "\""),
+            ("\\\\", "\\"),
+        ]
+        .iter()
+        .fold(raw.clone(), |t, (from, to)| t.replace(from, to));
+        raw + "\n" + &decoded
     } else {
         String::new()
     };
