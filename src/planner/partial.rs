@@ -49,6 +49,11 @@ pub enum PartialError {
          {PARTIAL_FORMAT_VERSION}; re-run the shard with this version"
     )]
     Version { path: PathBuf, found: u32 },
+    #[error(
+        "{path}: key \"result.layout.samples\" is {found}, more than a plan may have ({})",
+        crate::scenario::MAX_SAMPLES
+    )]
+    TooManySamples { path: PathBuf, found: u32 },
     #[error("{path}: {field} is {value}, which JSON cannot store (only finite numbers)")]
     NonFinite {
         path: PathBuf,
@@ -150,6 +155,15 @@ pub fn parse_partial(path: &Path, text: &str) -> Result<PlanResult, PartialError
         });
     }
     let body: EnvelopeIn = serde_json::from_str(text).map_err(|e| json_error(path, e))?;
+    // The merge lists every plan sample no shard ran: a claimed count is bounded as a
+    // scenario's is, so a forged file cannot ask for a list of 2³² samples.
+    let samples = body.result.layout.samples;
+    if samples > crate::scenario::MAX_SAMPLES {
+        return Err(PartialError::TooManySamples {
+            path: path.to_path_buf(),
+            found: samples,
+        });
+    }
     Ok(body.result)
 }
 

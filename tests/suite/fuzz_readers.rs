@@ -846,15 +846,15 @@ fn irregularity_files() {
 
 #[test]
 fn partial_files() {
-    // The parser only. `railwear merge` then merges what it read, and `merge_results` of a
-    // file claiming 2³² − 1 samples aborts on the allocation of its `not_run` list (17 GB);
-    // bounding `layout.samples` belongs to the planner (proposed for issue 20, not applied
-    // here), and until then the merge is left out of this property.
+    // The parser and the merge of what it read (`railwear merge`): a file claiming 2³² − 1
+    // samples once made the merge allocate its `not_run` list of 17 GB; the parser now
+    // bounds the claimed count as a scenario's is (regression test below).
     let label = Path::new("fuzz-partial.json");
     let read: ReadFn = Arc::new(move |bytes| {
-        parse_partial(label, &text_of(bytes))
+        let parsed = parse_partial(label, &text_of(bytes)).map_err(|e| e.to_string())?;
+        railwear::planner::merge_results(vec![parsed])
             .map(drop)
-            .map_err(|e| e.to_string())
+            .map_err(|e| format!("{}: {e}", label.display()))
     });
     fuzz(Reader {
         name: "partial",
@@ -870,6 +870,25 @@ fn partial_files() {
 
 // ---- Absurd sizes and values found by (or written for) the fuzzing: each must be refused
 // quickly with an error naming the file and the key.
+
+/// A partial file claiming 2³² − 1 plan samples: refused by the parser, naming the key,
+/// before the merge would list them all as not run.
+#[test]
+fn a_partial_claiming_four_billion_samples_is_refused() {
+    let seed = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/fuzz/partial_small.json"),
+    )
+    .unwrap();
+    let forged = seed.replacen("\"samples\": 2,", "\"samples\": 4294967295,", 1);
+    assert_ne!(forged, seed, "the seed names its sample count");
+    let label = Path::new("forged/partial.json");
+    let err = parse_partial(label, &forged).unwrap_err().to_string();
+    assert!(err.contains("forged/partial.json"), "{err}");
+    assert!(
+        err.contains("result.layout.samples") && err.contains("4294967295"),
+        "{err}"
+    );
+}
 
 /// Runs `read` with the fuzz harness's bound and returns its error message, failing the test
 /// on a panic, a timeout or an acceptance.
