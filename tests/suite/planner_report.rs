@@ -10,8 +10,8 @@ use railwear::planner::partial::{read_partial, write_partial, PARTIAL_FILE_NAME}
 use railwear::planner::record::{
     CacheStats, ConvergedByStage, PlanLayout, PlanResult, ProfileGrid, RailInfo, RailMeasureRow,
     RailObservation, RunFacts, SampleFailure, SampleOutcome, SampleOutput, SampleRecord,
-    SampledInputs, SeizureWatch, StepCounts, TimeToLimitRow, TurningRow, VehicleInfo,
-    WheelClassInfo, WheelMeasureRow, WheelObservation,
+    SampledInputs, SeizureWatch, SolveCounts, StepCounts, TimeToLimitRow, TrajectoryKey,
+    TrajectoryRead, TurningRow, VehicleInfo, WheelClassInfo, WheelMeasureRow, WheelObservation,
 };
 use railwear::planner::step_check::{MeasurePair, StepCheck};
 use railwear::planner::{merge_results, MergeError, Shard};
@@ -349,21 +349,19 @@ fn shards(result: &PlanResult, n: u32) -> Vec<PlanResult> {
     (1..=n)
         .map(|k| {
             let shard = Shard { index: k, count: n };
+            let records: Vec<SampleRecord> = result
+                .records
+                .iter()
+                .filter(|r| shard.owns(u64::from(r.sample)))
+                .cloned()
+                .collect();
             PlanResult {
                 layout: result.layout.clone(),
                 shard: shard.to_string(),
-                records: result
-                    .records
-                    .iter()
-                    .filter(|r| shard.owns(u64::from(r.sample)))
-                    .cloned()
-                    .collect(),
+                records: records.clone(),
                 not_run: vec![],
-                cache: CacheStats {
-                    requests: result.cache.requests / u64::from(n),
-                    computed: result.cache.computed / u64::from(n),
-                    ..Default::default()
-                },
+                // What a shard run states: the counts of its own samples' reads.
+                cache: CacheStats::of_records(&records),
                 wall_seconds: result.wall_seconds / f64::from(n),
             }
         })
@@ -373,12 +371,25 @@ fn shards(result: &PlanResult, n: u32) -> Vec<PlanResult> {
 #[test]
 fn merged_shards_equal_the_whole_run_and_give_identical_bytes() {
     let mut result = whole();
-    // Round numbers so the shards' cache counts and wall times sum back exactly.
-    result.cache = CacheStats {
-        requests: 900,
-        computed: 300,
-        ..Default::default()
-    };
+    // Each sample read one of two shared trajectories (by its parity) as far as its own
+    // step, with 10 (s + 1) solves up to there; the run states the counts of the farthest
+    // reads (samples 18 and 19 of 20: 190 + 200 solves), which the merge must find again
+    // from the shards' records. A round wall time sums back exactly.
+    for r in &mut result.records {
+        r.reads = vec![TrajectoryRead {
+            trajectory: TrajectoryKey::Wheel {
+                set: 0,
+                load_state: r.sample % 2,
+            },
+            step: r.sample,
+            counts: SolveCounts {
+                evaluations: 10 * (u64::from(r.sample) + 1),
+                ..Default::default()
+            },
+        }];
+    }
+    result.cache = CacheStats::of_records(&result.records);
+    assert_eq!(result.cache.computed, 190 + 200, "{:?}", result.cache);
     result.wall_seconds = 3.0;
     let dir = temp_dir("shards");
     let mut parts = Vec::new();
