@@ -117,6 +117,21 @@ fn nano(v: f64) -> i64 {
 }
 
 impl ContactTableKey {
+    /// The key of the mirror-image wheelset: wheels and rails swapped side for side, the yaw
+    /// and the shift range negated.
+    pub fn mirrored(&self) -> Self {
+        let [wl, wr] = self.wheels;
+        let [rl, rr] = self.rails;
+        Self {
+            wheels: [wr, wl],
+            rails: [rr, rl],
+            yaw_nrad: -self.yaw_nrad,
+            from_nm: -self.to_nm,
+            to_nm: -self.from_nm,
+            ..*self
+        }
+    }
+
     pub fn new(geometry: &ContactGeometry, range: &ShiftRange) -> Self {
         let p = geometry.params();
         let o = geometry.options();

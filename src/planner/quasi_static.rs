@@ -14,6 +14,8 @@
 //! with the axles in reverse order and side b on the left of travel (a fore–aft symmetric
 //! vehicle, as bidirectional trams are; stated in the planner's summary).
 
+use std::borrow::Cow;
+
 use crate::contact::Side;
 use crate::fleet::VehicleType;
 use crate::operation::LeadingEnd;
@@ -130,13 +132,14 @@ pub(crate) struct CellVehicle {
     pub contacts: crate::vehicle::VehicleContacts,
 }
 
-/// [`CellVehicle`] of `case` (shared by the steady-curving and the time-domain core).
+/// [`CellVehicle`] of `case` (shared by the steady-curving and the time-domain core), the
+/// wheels placed in `frame` (`rails` and `case` are already in it).
 pub(crate) fn cell_vehicle(
     models: &[VehicleModel],
-    wheels: &[Profile],
-    geometry: &[Profile],
+    (wheels, geometry): (&[Profile], &[Profile]),
     rails: &Rails,
     case: &CurveCase,
+    frame: SolveFrame,
     cache: &mut TableCache,
 ) -> Result<CellVehicle, EvolutionError> {
     let base = models.get(case.payload_state).ok_or_else(|| {
@@ -152,7 +155,8 @@ pub(crate) fn cell_vehicle(
     let mut model = base.clone();
     for (p, ws) in model.wheelsets.iter_mut().enumerate() {
         for side in Side::BOTH {
-            ws.profiles[side.index()] = geometry[fleet_wheel(axles, p, side, case.leading)].clone();
+            let w = fleet_wheel(axles, p, frame.physical(side), case.leading);
+            ws.profiles[side.index()] = geometry[w].clone();
         }
     }
     let mut settings = DynamicsSettings::new(case.speed_mps, case.friction[0]);
@@ -173,8 +177,9 @@ pub struct CellLoads {
     pub wheels: Vec<WearLoad>,
     /// Left and right of travel: mean depth per axle passage on the rail's nodes.
     pub rails: [WearLoad; 2],
-    /// The equilibrium (a warm start for the next state of the same cell); `None` for a
-    /// cell taken as unworn.
+    /// The equilibrium (a warm start for the next state of the same cell), in the frame the
+    /// cell is solved in ([`SolveFrame`]: a right curve's is its mirror image's); `None` for
+    /// a cell taken as unworn.
     pub warm: Option<WarmStart>,
     /// The patches' seizure share and high-pressure count (issue 15), volumes per metre run.
     pub pressure: PressureDiagnostics,
@@ -225,6 +230,20 @@ pub struct CurveCase {
 }
 
 impl CurveCase {
+    /// The mirror image of this case: the curve turned the other way, the rails' friction
+    /// and lubrication swapped side for side (cant is the outer rail's raise and follows the
+    /// radius's sign).
+    pub fn mirrored(&self) -> Self {
+        let [left, right] = self.friction;
+        let [lub_left, lub_right] = self.lubrication;
+        CurveCase {
+            radius_m: -self.radius_m,
+            friction: [right, left],
+            lubrication: [lub_right, lub_left],
+            ..*self
+        }
+    }
+
     /// The circular curve of the steady-curving solve.
     pub fn curving(&self) -> CurvingCase {
         CurvingCase {
@@ -246,6 +265,9 @@ pub struct QuasiStaticCore<'a> {
     pub worst_residual: f64,
     /// Solves that converged, by stage.
     pub converged: ConvergedByStage,
+    /// Whether every payload state of the vehicle is mirror-symmetric, so that right curves
+    /// are solved as their mirror image ([`SolveFrame`]).
+    mirror_right_curves: bool,
     patch: PatchWear,
 }
 
@@ -256,6 +278,47 @@ pub fn fleet_wheel(axles: usize, p: usize, side: Side, leading: LeadingEnd) -> u
         LeadingEnd::Two => (axles - 1 - p, side == Side::Right),
     };
     2 * axle + usize::from(!side_a)
+}
+
+/// The frame a cell is solved in (issue 15). A right curve of a mirror-symmetric vehicle
+/// ([`VehicleModel::is_mirror_symmetric`]) is solved as its mirror image — the left curve
+/// with the wheels and rails swapped side for side — and its loads are mapped back: then a
+/// right curve and the left curve it mirrors are one computation, so they take the same
+/// equilibrium branch and give the same loads to the last bit, where two separately solved
+/// mirror images agree only to the solver's tolerance and may part at a contact jump
+/// (measured on the reproduction ring: 4.5 % of the Sd loss, `tests/suite/planner_mirror.rs`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SolveFrame {
+    /// The cell as given.
+    AsGiven,
+    /// The cell's mirror image: the solve's left is the right of travel.
+    Mirrored,
+}
+
+impl SolveFrame {
+    /// The side of travel of what stands on `side` in the solve.
+    pub fn physical(self, side: Side) -> Side {
+        match (self, side) {
+            (SolveFrame::AsGiven, s) => s,
+            (SolveFrame::Mirrored, Side::Left) => Side::Right,
+            (SolveFrame::Mirrored, Side::Right) => Side::Left,
+        }
+    }
+
+    /// `case` and `rails` in this frame (the rails cloned only when mirrored).
+    fn place<'r>(self, case: &CurveCase, rails: &'r Rails) -> (CurveCase, Cow<'r, Rails>) {
+        match self {
+            SolveFrame::AsGiven => (*case, Cow::Borrowed(rails)),
+            SolveFrame::Mirrored => {
+                let [left, right] = rails.profiles.clone();
+                let rails = Rails {
+                    profiles: [right, left],
+                    ..rails.clone()
+                };
+                (case.mirrored(), Cow::Owned(rails))
+            }
+        }
+    }
 }
 
 impl<'a> QuasiStaticCore<'a> {
@@ -272,7 +335,24 @@ impl<'a> QuasiStaticCore<'a> {
             cache: TableCache::with_half_range(PLANNER_TABLE_HALF_RANGE_M),
             worst_residual: 0.0,
             converged: ConvergedByStage::default(),
+            mirror_right_curves: models.iter().all(VehicleModel::is_mirror_symmetric),
             patch: PatchWear::new(),
+        }
+    }
+
+    /// This core solving right curves as given instead of as their mirror images: for
+    /// comparing the two (`tests/suite/planner_mirror_frame.rs`); the planner never does.
+    pub fn solving_right_curves_as_given(mut self) -> Self {
+        self.mirror_right_curves = false;
+        self
+    }
+
+    /// The frame `case` is solved in ([`SolveFrame`]).
+    pub fn frame_of(&self, case: &CurveCase) -> SolveFrame {
+        if self.mirror_right_curves && case.radius_m < 0.0 {
+            SolveFrame::Mirrored
+        } else {
+            SolveFrame::AsGiven
         }
     }
 
@@ -303,16 +383,18 @@ impl<'a> QuasiStaticCore<'a> {
         case: &CurveCase,
         start: &WarmStart,
     ) -> Result<WarmStart, EvolutionError> {
+        let frame = self.frame_of(case);
+        let (case, rails) = frame.place(case, rails);
         let CellVehicle {
             model,
             settings,
             contacts,
         } = cell_vehicle(
             self.models,
-            geometry,
-            geometry,
-            rails,
-            case,
+            (geometry, geometry),
+            &rails,
+            &case,
+            frame,
             &mut self.cache,
         )?;
         let curve = case.curving();
@@ -335,11 +417,21 @@ impl<'a> QuasiStaticCore<'a> {
         allow_settling: bool,
         start: Option<&WarmStart>,
     ) -> Result<CellLoads, EvolutionError> {
+        let frame = self.frame_of(case);
+        let (case, solve_rails) = frame.place(case, rails);
+        let case = &case;
         let CellVehicle {
             model,
             settings,
             contacts,
-        } = cell_vehicle(self.models, wheels, geometry, rails, case, &mut self.cache)?;
+        } = cell_vehicle(
+            self.models,
+            (wheels, geometry),
+            &solve_rails,
+            case,
+            frame,
+            &mut self.cache,
+        )?;
         let axles = model.wheelsets.len();
         let provider_err = |e: &dyn std::fmt::Display| EvolutionError::Provider(e.to_string());
         let curve = case.curving();
@@ -357,9 +449,11 @@ impl<'a> QuasiStaticCore<'a> {
         out.warm = Some(solution.warm_start());
         let local = LocalPatchModel::Fastsim(wear_fastsim_options());
         for p in 0..axles {
+            // `side` is the solve's; `rail` the side of travel of what stands there.
             for side in Side::BOTH {
-                let w = fleet_wheel(axles, p, side, case.leading);
-                let mut acc = RunAccumulator::new(&wheel_grids[w], &rail_grids[side.index()]);
+                let rail = frame.physical(side).index();
+                let w = fleet_wheel(axles, p, frame.physical(side), case.leading);
+                let mut acc = RunAccumulator::new(&wheel_grids[w], &rail_grids[rail]);
                 // A steady state: one metre of running stands for every metre.
                 acc.add_distance(1.0);
                 let patches = solution
@@ -369,7 +463,7 @@ impl<'a> QuasiStaticCore<'a> {
                 let law = self.law.on_rail(case.lubrication[side.index()]);
                 let place = PatchPlace {
                     seizure_pressure: seizure_pressure_of(&law),
-                    tracked_node_spacing: Some(mean_node_spacing(&rails.profiles[side.index()])),
+                    tracked_node_spacing: Some(mean_node_spacing(&rails.profiles[rail])),
                 };
                 for r in patches {
                     self.patch.compute(&law, &local, settings.material, r)?;
@@ -383,9 +477,9 @@ impl<'a> QuasiStaticCore<'a> {
                         distance_step: r.share,
                     });
                 }
-                let (wheel, rail) = acc.finish().ok_or(EvolutionError::NoWear)?;
+                let (wheel, rail_load) = acc.finish().ok_or(EvolutionError::NoWear)?;
                 out.wheels[w] = wheel;
-                out.rails[side.index()].add_scaled(&rail, 1.0 / axles as f64);
+                out.rails[rail].add_scaled(&rail_load, 1.0 / axles as f64);
             }
         }
         Ok(out)

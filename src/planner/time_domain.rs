@@ -31,7 +31,7 @@ use std::collections::HashMap;
 use crate::contact::Side;
 use crate::network::{IrregularitySource, Network};
 use crate::planner::quasi_static::{
-    cell_vehicle, fleet_wheel, mean_node_spacing, CellLoads, CellVehicle, CurveCase,
+    cell_vehicle, fleet_wheel, mean_node_spacing, CellLoads, CellVehicle, CurveCase, SolveFrame,
 };
 use crate::profile::Profile;
 use crate::scenario::planner_settings::TimeDomainSettings;
@@ -181,7 +181,14 @@ impl<'a> TimeDomainCore<'a> {
             model,
             settings,
             contacts,
-        } = cell_vehicle(self.models, wheels, geometry, rails, case, &mut self.cache)?;
+        } = cell_vehicle(
+            self.models,
+            (wheels, geometry),
+            rails,
+            case,
+            SolveFrame::AsGiven,
+            &mut self.cache,
+        )?;
         let provider_err = |e: &dyn std::fmt::Display| EvolutionError::Provider(e.to_string());
         let options = RunOptions {
             output_step_m: self.settings.sample_step_m,

@@ -195,8 +195,21 @@ impl VehicleModel {
         Some(out)
     }
 
-    /// The same vehicle with `profile` on every wheel (both sides; the internal frame mirrors
-    /// it onto the right), named `name`.
+    /// Whether the vehicle is its own mirror image in its x–z plane, wheel profiles aside:
+    /// every suspension element off the centre line (y ≠ 0) has a twin at −y between the same
+    /// bodies with the same properties (bodies have no lateral offset in this model). Then a
+    /// right curve is the mirror image of the left curve with the wheels and rails swapped
+    /// side for side (issue 15: the planner solves it as that left curve).
+    pub fn is_mirror_symmetric(&self) -> bool {
+        self.connections.iter().all(|c| {
+            c.location[1] == 0.0
+                || self.connections.iter().any(|d| {
+                    d.location == [c.location[0], -c.location[1], c.location[2]]
+                        && same_element(c, d)
+                })
+        })
+    }
+
     /// The vehicle carrying `payload_kg` more: shared among its carbodies in proportion to
     /// their masses, each carbody's inertias scaled with its mass (the payload spread like the
     /// body's own mass — passengers standing and seated along the car; assumed), its centre
@@ -719,4 +732,19 @@ impl Builder {
 /// Weight of a body (N).
 pub fn weight_n(body: &Body) -> f64 {
     body.mass_kg * GRAVITY_MPS2
+}
+
+/// Whether two suspension elements are alike but for their name and location.
+fn same_element(a: &Connection, b: &Connection) -> bool {
+    a.upper == b.upper
+        && a.lower == b.lower
+        && a.stiffness == b.stiffness
+        && a.damping == b.damping
+        && a.yaw_stiffness == b.yaw_stiffness
+        && a.yaw_damping == b.yaw_damping
+        && a.roll_stiffness == b.roll_stiffness
+        && a.roll_damping == b.roll_damping
+        && a.bump_stop == b.bump_stop
+        && a.load_share == b.load_share
+        && a.preload_n == b.preload_n
 }

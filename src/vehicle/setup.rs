@@ -133,12 +133,22 @@ impl TableCache {
             }
         }
         let half_range = self.half_range_m;
+        // A table whose mirror image is cached is derived from it (the right curves of a
+        // symmetric vehicle are solved as mirrored left curves, issue 15); the others built.
+        let mirrors: Vec<Option<Arc<WheelRailTable>>> = missing
+            .iter()
+            .map(|&i| self.tables.get(&keys[i].mirrored()).cloned())
+            .collect();
         let built: Vec<_> = missing
             .par_iter()
-            .map(|&i| {
-                let r = &requests[i];
-                WheelRailTable::build_within(r.wheels, r.rails, r.params, material, half_range)
-                    .map(Arc::new)
+            .zip(&mirrors)
+            .map(|(&i, mirror)| match mirror {
+                Some(m) => Ok(Arc::new(m.mirrored())),
+                None => {
+                    let r = &requests[i];
+                    WheelRailTable::build_within(r.wheels, r.rails, r.params, material, half_range)
+                        .map(Arc::new)
+                }
             })
             .collect();
         let mut failed = HashMap::new();
@@ -167,6 +177,19 @@ pub struct TableRequest<'a> {
     pub wheels: [&'a Profile; 2],
     pub rails: [&'a Profile; 2],
     pub params: GeometryParams,
+}
+
+impl TableKey {
+    /// The key of the mirror-image wheelset (wheels and rails swapped side for side).
+    fn mirrored(&self) -> Self {
+        let [wl, wr] = self.wheels;
+        let [rl, rr] = self.rails;
+        Self {
+            wheels: [wr, wl],
+            rails: [rr, rl],
+            ..*self
+        }
+    }
 }
 
 impl TableRequest<'_> {

@@ -340,6 +340,49 @@ impl WheelRailTable {
         Ok(lookup.sets[usize::from(lookup.weight_second > 0.5)])
     }
 
+    /// The table of the mirror-image wheelset: wheels and rails swapped side for side
+    /// (issue 15: the planner solves a right curve as the mirror image of a left one). By
+    /// symmetry its node at shift −y is this table's node at y with the sides swapped, the
+    /// roll and the track-frame lateral offsets negated; profile-frame quantities (positions
+    /// and arc lengths on the profiles, contact angles, radii, Hertz and Kalker data) stay.
+    /// Derived instead of built, it costs a copy and is the exact mirror, where a second
+    /// build agrees only to its roll solve (`tests/suite/dynamics_tables.rs` compares the
+    /// two).
+    pub fn mirrored(&self) -> Self {
+        let mirror_side = |points: &SidePoints| {
+            let mut out = *points;
+            for p in &mut out.points[..out.count] {
+                p.offset_y = -p.offset_y;
+            }
+            out
+        };
+        let nodes = self
+            .nodes
+            .iter()
+            .rev()
+            .map(|n| Node {
+                roll: -n.roll,
+                centre_height: n.centre_height,
+                sides: [mirror_side(&n.sides[1]), mirror_side(&n.sides[0])],
+            })
+            .collect();
+        let smooth = self.smooth.iter().rev().map(|[l, r]| [*r, *l]).collect();
+        let mirror_climb = |c: &ClimbOnset| ClimbOnset {
+            shift: -c.shift,
+            ..*c
+        };
+        let (_, last) = self.range();
+        Self {
+            key: self.key.mirrored(),
+            from: -last,
+            step: self.step,
+            nodes,
+            smooth,
+            climb: [mirror_climb(&self.climb[1]), mirror_climb(&self.climb[0])],
+            material: self.material,
+        }
+    }
+
     /// Roll and centre height at the mean shift, with their slopes.
     pub fn roll(&self, shift: f64) -> Result<RollState, ContactError> {
         let (i, t) = self.locate(shift)?;

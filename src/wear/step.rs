@@ -92,23 +92,39 @@ impl Default for StepStrategy {
     }
 }
 
+/// Smallest accepted step parameters. A step strategy is a bound on how far a state moves
+/// per step; below these the run takes so many steps that it does not end in any useful
+/// time (each step costs contact solves), so they are refused rather than run:
+/// - lengths (`wheel_km`, `max_wheel_km`): 0.1 km, the 100 m settling run on an arc of the
+///   curving solve; a wheel load is never resolved more finely than that;
+/// - passages (`rail_axle_passages`, `max_rail_axle_passages`): one axle passage;
+/// - depths (`wheel_depth_mm`, `rail_depth_mm`): 0.1 µm, a thousandth of seed 002's 0.1 mm
+///   wheel threshold and 1/500 of the KTH rail cap 0.05 mm (seed 001 §4.6);
+/// - error tolerances (`wheel_error_mm`, `rail_error_mm`): 10 nm, a hundredth of the finest
+///   tolerance railwear's convergence tests use (1 µm).
+pub const MIN_STEP_KM: f64 = 0.1;
+pub const MIN_STEP_PASSAGES: f64 = 1.0;
+pub const MIN_STEP_DEPTH_MM: f64 = 1e-4;
+pub const MIN_STEP_ERROR_MM: f64 = 1e-5;
+
 /// A step strategy parameter out of range.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("step strategy: {parameter} = {value} must be positive and finite")]
+#[error("step strategy: {parameter} = {value:?} must be finite and at least {minimum:?}")]
 pub struct StepError {
     pub parameter: &'static str,
     pub value: f64,
+    pub minimum: f64,
 }
 
 impl StepStrategy {
     pub fn validate(&self) -> Result<(), StepError> {
-        let values: Vec<(&'static str, f64)> = match *self {
+        let values: Vec<(&'static str, f64, f64)> = match *self {
             StepStrategy::Constant {
                 wheel_km,
                 rail_axle_passages,
             } => vec![
-                ("wheel_km", wheel_km),
-                ("rail_axle_passages", rail_axle_passages),
+                ("wheel_km", wheel_km, MIN_STEP_KM),
+                ("rail_axle_passages", rail_axle_passages, MIN_STEP_PASSAGES),
             ],
             StepStrategy::Adaptive {
                 wheel_depth_mm,
@@ -116,10 +132,14 @@ impl StepStrategy {
                 max_wheel_km,
                 max_rail_axle_passages,
             } => vec![
-                ("wheel_depth_mm", wheel_depth_mm),
-                ("rail_depth_mm", rail_depth_mm),
-                ("max_wheel_km", max_wheel_km),
-                ("max_rail_axle_passages", max_rail_axle_passages),
+                ("wheel_depth_mm", wheel_depth_mm, MIN_STEP_DEPTH_MM),
+                ("rail_depth_mm", rail_depth_mm, MIN_STEP_DEPTH_MM),
+                ("max_wheel_km", max_wheel_km, MIN_STEP_KM),
+                (
+                    "max_rail_axle_passages",
+                    max_rail_axle_passages,
+                    MIN_STEP_PASSAGES,
+                ),
             ],
             StepStrategy::Controlled {
                 wheel_error_mm,
@@ -129,17 +149,25 @@ impl StepStrategy {
                 max_wheel_km,
                 max_rail_axle_passages,
             } => vec![
-                ("wheel_error_mm", wheel_error_mm),
-                ("rail_error_mm", rail_error_mm),
-                ("wheel_depth_mm", wheel_depth_mm),
-                ("rail_depth_mm", rail_depth_mm),
-                ("max_wheel_km", max_wheel_km),
-                ("max_rail_axle_passages", max_rail_axle_passages),
+                ("wheel_error_mm", wheel_error_mm, MIN_STEP_ERROR_MM),
+                ("rail_error_mm", rail_error_mm, MIN_STEP_ERROR_MM),
+                ("wheel_depth_mm", wheel_depth_mm, MIN_STEP_DEPTH_MM),
+                ("rail_depth_mm", rail_depth_mm, MIN_STEP_DEPTH_MM),
+                ("max_wheel_km", max_wheel_km, MIN_STEP_KM),
+                (
+                    "max_rail_axle_passages",
+                    max_rail_axle_passages,
+                    MIN_STEP_PASSAGES,
+                ),
             ],
         };
-        for (parameter, value) in values {
-            if !(value.is_finite() && value > 0.0) {
-                return Err(StepError { parameter, value });
+        for (parameter, value, minimum) in values {
+            if !(value.is_finite() && value >= minimum) {
+                return Err(StepError {
+                    parameter,
+                    value,
+                    minimum,
+                });
             }
         }
         Ok(())

@@ -377,17 +377,7 @@ fn check(reader: &Reader, bytes: Vec<u8>) -> Result<bool, TestCaseError> {
     // a file name, which the error then shows as a tab).
     let input_text = if reader.follows {
         let raw = String::from_utf8_lossy(&bytes).into_owned();
-        let decoded = [
-            ("\\t", "\t"),
-            ("\\n", "\n"),
-            ("\\r", "\r"),
-            ("\\b", "\u{8}"),
-            ("\\f", "\u{c}"),
-            ("\\\"", "\""),
-            ("\\\\", "\\"),
-        ]
-        .iter()
-        .fold(raw.clone(), |t, (from, to)| t.replace(from, to));
+        let decoded = decode_toml_escapes(&raw);
         raw + "\n" + &decoded
     } else {
         String::new()
@@ -424,6 +414,70 @@ fn check(reader: &Reader, bytes: Vec<u8>) -> Result<bool, TestCaseError> {
             }
         }
     }
+}
+
+/// `text` with TOML's basic-string escapes decoded wherever they stand (`\b \t \n \f \r \e
+/// \" \\`, `\xHH`, `\uXXXX`, `\UXXXXXXXX`; TOML 1.1's `\e` and `\x` included, which the
+/// `toml` crate reads): a mutation that inserts a backslash into a file name turns the next
+/// characters into one, and the reader's error then shows the decoded name. An escape that
+/// does not decode is kept as written.
+fn decode_toml_escapes(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut chars = text.chars().peekable();
+    while let Some(c) = chars.next() {
+        if c != '\\' {
+            out.push(c);
+            continue;
+        }
+        let simple = match chars.peek() {
+            Some('b') => Some('\u{8}'),
+            Some('t') => Some('\t'),
+            Some('n') => Some('\n'),
+            Some('f') => Some('\u{c}'),
+            Some('r') => Some('\r'),
+            Some('e') => Some('\u{1b}'),
+            Some('"') => Some('"'),
+            Some('\\') => Some('\\'),
+            _ => None,
+        };
+        if let Some(d) = simple {
+            chars.next();
+            out.push(d);
+            continue;
+        }
+        let digits = match chars.peek() {
+            Some('x') => 2,
+            Some('u') => 4,
+            Some('U') => 8,
+            _ => {
+                out.push(c);
+                continue;
+            }
+        };
+        let mut ahead = chars.clone();
+        let marker = ahead.next().unwrap_or('x');
+        let hex: String = ahead.by_ref().take(digits).collect();
+        match u32::from_str_radix(&hex, 16).ok().and_then(char::from_u32) {
+            Some(d) if hex.len() == digits => {
+                out.push(d);
+                chars = ahead;
+            }
+            _ => {
+                out.push(c);
+                out.push(marker);
+                chars.next();
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn the_harness_decodes_tomls_escapes_as_the_reader_does() {
+    assert_eq!(
+        decode_toml_escapes(r#"/a/t\ests\x41\u00e9\U0001F600\q\u12\"\\"#),
+        "/a/t\u{1b}stsA\u{e9}\u{1F600}\\q\\u12\"\\"
+    );
 }
 
 fn env_number(key: &str) -> Option<u64> {
@@ -1122,6 +1176,35 @@ fn a_case_asking_for_1e303_samples_or_1e300_km_is_refused() {
             CaseSpec::load(&path).map(drop).map_err(|e| e.to_string())
         });
         assert_names(&message, &["case.toml", named]);
+    }
+}
+
+#[test]
+fn step_settings_too_small_to_end_are_refused_by_scenarios_and_cases() {
+    // A depth threshold of 1e-300 mm passes "positive and finite" but asks for ~1e297 steps.
+    for (file, name, refuse) in [
+        ("tests/data/planner/scenario.toml", "scenario.toml", true),
+        ("networks/cases/manchester_r600.toml", "case.toml", false),
+    ] {
+        let seed = String::from_utf8(seed_file(file)).unwrap();
+        let tiny = seed.replace("wheel_depth_mm = 0.1", "wheel_depth_mm = 1e-300");
+        assert_ne!(tiny, seed, "{file}: no wheel_depth_mm = 0.1");
+        let dir = temp_dir(&format!("fuzz-step-{name}"));
+        let path = dir.join(name);
+        std::fs::write(&path, tiny).unwrap();
+        let message = if refuse {
+            refused("wheel_depth_mm", move || {
+                Scenario::load(&path).map(drop).map_err(|e| e.to_string())
+            })
+        } else {
+            refused("wheel_depth_mm", move || {
+                CaseSpec::load(&path).map(drop).map_err(|e| e.to_string())
+            })
+        };
+        assert_names(
+            &message,
+            &[name, "step", "wheel_depth_mm = 1e-300", "at least 0.0001"],
+        );
     }
 }
 

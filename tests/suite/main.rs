@@ -26,6 +26,7 @@ mod operation_validation;
 mod planner;
 mod planner_friction;
 mod planner_mirror;
+mod planner_mirror_frame;
 mod planner_payload;
 mod planner_report;
 mod planner_reproduces_simulation;

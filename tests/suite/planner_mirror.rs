@@ -16,12 +16,23 @@
 //! converges in the other, and the reused loads cover three arcs in one run and one in the
 //! other. Settling the failed cell instead (it converges there) leaves 3.9 %: the settled
 //! equilibrium is another branch than the one the converging warm start follows. The bound
-//! asserted here is 5 %, a guard against a return of the old asymmetry (30 %); the issue's
-//! 1 % is not met. Session 12's profile continuation (a failed solve follows its last
+//! asserted was 5 %, a guard against a return of the old asymmetry (30 %). Session 12's profile continuation (a failed solve follows its last
 //! equilibrium through intermediate profiles) converts the mirrored ring's failure, not the
 //! all-left ring's two, and leaves 4.5 % (71.6 µm of 1.58 mm): the two runs' steps part at
 //! step 30 without any failure, where the worn flange's deepest wear moves by 0.6 mm in one
 //! run and 2.3 mm in the other.
+//!
+//! Since session 17 a right curve is solved as its mirror image (the left curve with wheels
+//! and rails swapped, `planner::quasi_static::SolveFrame`), so the mirrored ring's R −300 m
+//! cell is the same computation as its R 300 m cell and its loads equal them to the last
+//! bit: **0.96 %** (15.1 µm of 1.583 mm), and the bound here is the 1 %. What is
+//! left is round-off: the all-left ring sums one cell (three arcs), the mirrored ring two
+//! (two arcs and one), so the loads differ in their last bits; the two runs' wheel steps
+//! agree to the kilometre for 144 steps and part from step 145 (1353 against 1354 km),
+//! where a warm start converges in one run and needs the centred start in the other (2
+//! against 4 such solves), and each run then has its own two failed solves (steps 286 and
+//! 343 in one, 186 in the other). The margin to the bound is small (4 %): the remaining
+//! sensitivity is that of the solver's start order at a contact jump, a round-off apart.
 
 use crate::common;
 
@@ -43,7 +54,7 @@ fn flange_thickness(result: &PlanResult) -> BTreeMap<(usize, usize, usize), f64>
 }
 
 #[test]
-fn mirroring_the_middle_arc_leaves_the_forecast_within_five_percent_of_the_sd_loss() {
+fn mirroring_the_middle_arc_leaves_the_forecast_within_one_percent_of_the_sd_loss() {
     let options = common::one_sample(11);
     let left =
         flange_thickness(&plan(&common::ring_scenario("mirror-left", 300.0), &options).unwrap());
@@ -58,5 +69,5 @@ fn mirroring_the_middle_arc_leaves_the_forecast_within_five_percent_of_the_sd_lo
         .fold(0.0, f64::max);
     eprintln!("mirrored ring: Sd within {worst:e} m of an Sd loss of {loss:e} m");
     assert!(loss > 1e-3, "the flanges must wear: {loss}");
-    assert!(worst <= 0.05 * loss, "{worst:e} m against {loss:e} m");
+    assert!(worst <= 0.01 * loss, "{worst:e} m against {loss:e} m");
 }
