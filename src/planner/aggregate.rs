@@ -84,6 +84,8 @@ impl Spread {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WheelMeasureSpread {
     pub sd: Spread,
+    /// The estimated numerical error of each wheel's Sd ([`crate::planner::numerical_error`]).
+    pub sd_error: Spread,
     pub sh: Spread,
     pub qr: Spread,
     pub radius_loss: Spread,
@@ -97,6 +99,9 @@ pub struct RailMeasureSpread {
     pub side: Spread,
     pub wear_45: Spread,
     pub worn_area: Spread,
+    /// The estimated numerical errors of the side wear and the worn area.
+    pub side_error: Spread,
+    pub worn_area_error: Spread,
 }
 
 /// Time to the first reprofiling limit of one wheel class.
@@ -496,7 +501,14 @@ fn wheel_measure_spreads(
 ) -> Vec<Vec<WheelMeasureSpread>> {
     let rows = done.iter().flat_map(|(_, out)| {
         out.wheel_measures.iter().map(|m| {
-            let row = [m.sd_m, m.sh_m, m.qr_m, m.radius_loss_m, m.diameter_m];
+            let row = [
+                m.sd_m,
+                m.sh_m,
+                m.qr_m,
+                m.radius_loss_m,
+                m.diameter_m,
+                m.sd_error_m,
+            ];
             (m.class, m.snapshot, row)
         })
     });
@@ -505,13 +517,16 @@ fn wheel_measure_spreads(
         .map(|per_t| {
             per_t
                 .into_iter()
-                .map(|[sd, sh, qr, radius_loss, diameter]| WheelMeasureSpread {
-                    sd,
-                    sh,
-                    qr,
-                    radius_loss,
-                    diameter,
-                })
+                .map(
+                    |[sd, sh, qr, radius_loss, diameter, sd_error]| WheelMeasureSpread {
+                        sd,
+                        sd_error,
+                        sh,
+                        qr,
+                        radius_loss,
+                        diameter,
+                    },
+                )
                 .collect()
         })
         .collect()
@@ -553,6 +568,8 @@ fn rail_measure_spreads(
                 m.side_wear_m,
                 m.wear_45_m,
                 m.worn_area_m2,
+                m.side_wear_error_m,
+                m.worn_area_error_m2,
             ];
             (m.rail, m.snapshot, row)
         })
@@ -562,12 +579,18 @@ fn rail_measure_spreads(
         .map(|per_t| {
             per_t
                 .into_iter()
-                .map(|[vertical, side, wear_45, worn_area]| RailMeasureSpread {
-                    vertical,
-                    side,
-                    wear_45,
-                    worn_area,
-                })
+                .map(
+                    |[vertical, side, wear_45, worn_area, side_error, worn_area_error]| {
+                        RailMeasureSpread {
+                            vertical,
+                            side,
+                            wear_45,
+                            worn_area,
+                            side_error,
+                            worn_area_error,
+                        }
+                    },
+                )
                 .collect()
         })
         .collect()

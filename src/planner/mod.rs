@@ -31,6 +31,7 @@ pub mod engine;
 pub mod error;
 pub mod load_cells;
 pub mod load_core;
+pub mod numerical_error;
 pub mod options;
 pub mod partial;
 pub mod prepare;

@@ -30,7 +30,7 @@ pub const PARTIAL_FILE_NAME: &str = "partial.json";
 /// Value of the envelope's `format` key.
 pub const PARTIAL_FORMAT: &str = "railwear-partial";
 /// Version of the partial-file layout; bumped whenever [`PlanResult`]'s serde form changes.
-pub const PARTIAL_FORMAT_VERSION: u32 = 2;
+pub const PARTIAL_FORMAT_VERSION: u32 = 3;
 
 /// A partial file could not be written or read.
 #[derive(Debug, thiserror::Error)]

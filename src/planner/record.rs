@@ -254,6 +254,8 @@ pub struct WheelMeasureRow {
     /// the last turning at the tread datum, m.
     pub diameter_m: f64,
     pub radius_loss_m: f64,
+    /// Estimated numerical error of `sd_m` (signed, m; [`crate::planner::numerical_error`]).
+    pub sd_error_m: f64,
 }
 
 /// Wear of one rail at one snapshot.
@@ -268,6 +270,10 @@ pub struct RailMeasureRow {
     pub side_wear_m: f64,
     pub wear_45_m: f64,
     pub worn_area_m2: f64,
+    /// Estimated numerical errors of `side_wear_m` (m) and `worn_area_m2` (m²), signed
+    /// ([`crate::planner::numerical_error`]).
+    pub side_wear_error_m: f64,
+    pub worn_area_error_m2: f64,
 }
 
 /// When a wheel first reached a reprofiling limit (censored when it did not within the

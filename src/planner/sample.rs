@@ -490,6 +490,7 @@ fn record_wheels(
     tr.extend_to(kappa * state.since_m);
     for w in 0..wheels {
         let (depth, m) = tr.at(w, kappa * state.since_m)?;
+        let sd_error_m = tr.sd_error_at(w, kappa * state.since_m)?;
         let class = ctx_class(ctx, v, w);
         out.wheel_profiles.push(WheelObservation {
             vehicle: v,
@@ -508,6 +509,7 @@ fn record_wheels(
             qr_m: m.qr_m,
             diameter_m: state.diameter_m - 2.0 * m.radius_loss_m,
             radius_loss_m: m.radius_loss_m,
+            sd_error_m,
         });
     }
     Ok(())
@@ -543,6 +545,7 @@ fn run_rails(
             farthest.note(key, kappa * passages);
             tr.extend_to(kappa * passages);
             let (depth, m) = tr.at(k, kappa * passages)?;
+            let (side_wear_error_m, worn_area_error_m2) = tr.errors_at(k, kappa * passages)?;
             out.rail_profiles.push(RailObservation {
                 rail,
                 snapshot,
@@ -557,6 +560,8 @@ fn run_rails(
                 side_wear_m: m.side_m,
                 wear_45_m: m.w45_m,
                 worn_area_m2: m.area_m2,
+                side_wear_error_m,
+                worn_area_error_m2,
             });
         }
     }

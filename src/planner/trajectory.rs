@@ -39,6 +39,7 @@
 
 use crate::contact::ProfileId;
 use crate::planner::load_core::LoadCore;
+use crate::planner::numerical_error::{covering, StateErrors};
 use crate::planner::quasi_static::{CellLoads, CurveCase};
 use crate::planner::rail_wheels::RailWheelState;
 use crate::planner::record::{
@@ -200,6 +201,9 @@ pub struct Trajectory<K: TrajectoryKind> {
     /// and up to the stop, for the reads the samples record ([`TrajectoryRead`]).
     counts_so_far: Vec<SolveCounts>,
     counts_at_stop: Option<SolveCounts>,
+    /// The estimated Euler error of the tracked measures at each state
+    /// ([`crate::planner::numerical_error`]).
+    errors: StateErrors,
     memory: SolveMemory,
     /// Who is told of the developer traces, and which it asked for (read once).
     observer: SharedProgress,
@@ -216,6 +220,8 @@ pub trait TrajectoryKind: Sized {
     fn advance(t: &mut Trajectory<Self>) -> Result<(), String>;
     /// What the solves and steps of `t` did so far.
     fn counts(t: &Trajectory<Self>) -> SolveCounts;
+    /// The measures of a state whose numerical error is estimated, in a fixed order.
+    fn tracked(step: &Self::Step) -> Vec<f64>;
 }
 
 impl<K: TrajectoryKind> Trajectory<K> {
@@ -234,7 +240,16 @@ impl<K: TrajectoryKind> Trajectory<K> {
             }
             self.note_counts();
         }
+        self.note_errors();
         self.stop.clone().unwrap_or(TrajectoryEnd::Reached)
+    }
+
+    /// Notes the tracked measures of every state found since the last call.
+    fn note_errors(&mut self) {
+        while self.errors.len() < self.steps.len() {
+            let s = &self.steps[self.errors.len()];
+            self.errors.note(K::position(s), &K::tracked(s));
+        }
     }
 
     /// Keeps the counts of every step found since the last call, and of the stop.
@@ -296,6 +311,10 @@ impl TrajectoryKind for WheelKind<'_> {
     type Step = WheelStep;
     fn position(step: &WheelStep) -> f64 {
         step.distance_m
+    }
+    /// Each wheel's Sd.
+    fn tracked(step: &WheelStep) -> Vec<f64> {
+        step.measures.iter().map(|m| m.sd_m).collect()
     }
     fn advance(t: &mut Trajectory<Self>) -> Result<(), String> {
         t.advance()
@@ -728,6 +747,7 @@ impl<'a> WheelTrajectory<'a> {
             stop: None,
             counts_so_far: Vec::new(),
             counts_at_stop: None,
+            errors: StateErrors::default(),
             memory: SolveMemory::with_cells(cells_count),
             tracing: observer.tracing(),
             observer,
@@ -1054,6 +1074,18 @@ impl<'a> WheelTrajectory<'a> {
         })
     }
 
+    /// The estimated Euler error of wheel `w`'s Sd at reference distance `x_m` (m, signed:
+    /// positive where the true Sd is larger), interpolated as the measures are.
+    pub fn sd_error_at(&self, w: usize, x_m: f64) -> Result<f64, String> {
+        self.locate(x_m)?;
+        let d: Vec<f64> = self.steps.iter().map(|s| s.distance_m).collect();
+        Ok(match covering(&d, x_m) {
+            Some((c, f)) => self.errors.covered_by(c, f, w),
+            // Beyond a stationary trajectory's last state (locate refused the others).
+            None => self.errors.at_state(d.len() - 1, w),
+        })
+    }
+
     fn locate(&self, x_m: f64) -> Result<(usize, f64), String> {
         locate(
             self.steps.iter().map(|s| s.distance_m),
@@ -1239,6 +1271,13 @@ impl TrajectoryKind for RailKind<'_> {
     fn position(step: &RailStep) -> f64 {
         step.passages
     }
+    /// Each rail's side wear and worn area (left rail first).
+    fn tracked(step: &RailStep) -> Vec<f64> {
+        step.measures
+            .iter()
+            .flat_map(|m| [m.side_m, m.area_m2])
+            .collect()
+    }
     fn advance(t: &mut Trajectory<Self>) -> Result<(), String> {
         t.advance()
     }
@@ -1292,6 +1331,7 @@ impl<'a> RailTrajectory<'a> {
             stop: None,
             counts_so_far: Vec::new(),
             counts_at_stop: None,
+            errors: StateErrors::default(),
             memory: SolveMemory::with_cells(0),
             tracing: observer.tracing(),
             observer,
@@ -1531,5 +1571,22 @@ impl<'a> RailTrajectory<'a> {
                 area_m2: lerp(ma.area_m2, mb.area_m2, f),
             },
         ))
+    }
+
+    /// The estimated Euler error of rail `k`'s side wear (m) and worn area (m²) at reference
+    /// passages (signed: positive where the true wear is larger).
+    pub fn errors_at(&self, k: usize, passages: f64) -> Result<(f64, f64), String> {
+        locate(
+            self.steps.iter().map(|s| s.passages),
+            passages,
+            self.stop.as_ref(),
+            "rail",
+        )?;
+        let d: Vec<f64> = self.steps.iter().map(|s| s.passages).collect();
+        let read = |m: usize| match covering(&d, passages) {
+            Some((c, f)) => self.errors.covered_by(c, f, m),
+            None => self.errors.at_state(d.len() - 1, m),
+        };
+        Ok((read(2 * k), read(2 * k + 1)))
     }
 }

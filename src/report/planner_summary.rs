@@ -65,7 +65,7 @@ pub fn summary_markdown(f: &Forecast, files: &[String], check: Option<&StepCheck
     rails_section(&mut s, f);
     workshop_section(&mut s, f);
     cache_section(&mut s, f);
-    numerical_error_section(&mut s, check);
+    numerical_error_section(&mut s, f, check);
     files_section(&mut s, files);
     s
 }
@@ -529,18 +529,20 @@ fn wear_steps_section(s: &mut String, w: &crate::planner::record::StepCounts) {
     );
 }
 
-/// Issue 15: the numerical error beside the sample spread, from a coarse/fine pair.
-fn numerical_error_section(s: &mut String, check: Option<&StepCheck>) {
+/// Issue 15: the numerical error beside the sample spread — from each trajectory's own
+/// path in every run, and from a coarse/fine pair with `--step-check`.
+fn numerical_error_section(s: &mut String, f: &Forecast, check: Option<&StepCheck>) {
     let _ = writeln!(
         s,
         "## Numerical error of the wear steps
 "
     );
+    path_error_table(s, f);
     let Some(check) = check else {
         let _ = writeln!(
             s,
-            "Not estimated: `railwear run --step-check` runs the scenario again with every \
-             wear step halved and states here how far the measures move.\n"
+            "A second estimate: `railwear run --step-check` runs the scenario again with \
+             every wear step halved and states here how far the measures move.\n"
         );
         return;
     };
@@ -581,6 +583,60 @@ fn numerical_error_section(s: &mut String, check: Option<&StepCheck>) {
             v(m.coarse_error()),
             v(m.sample_sd),
             num(m.coarse_error() / m.sample_sd, 2)
+        );
+    }
+    let _ = writeln!(s);
+}
+
+/// The a-posteriori estimate of every run ([`crate::planner::numerical_error`]).
+fn path_error_table(s: &mut String, f: &Forecast) {
+    let controlled = f.layout.facts.step.starts_with("Controlled");
+    let _ = writeln!(
+        s,
+        "Estimated from each reference trajectory's own path (every run): the truncation \
+         error of its Euler steps to leading order — each step's trapezoidal correction \
+         ½ h (r_next − r), propagated with the rate's sensitivity to the measure read along \
+         the path (`wear::step_error`; within 5 % of the true error on a closed form at 5 \
+         steps, 0.2 % at 25). Signed: positive where the converged value is larger; the \
+         mean over the samples' wheels (rails) at the horizon. **A lower estimate**: it sees \
+         the smooth part of the step error only, not what a step changes discontinuously \
+         (which equilibrium branch a solve finds at a contact jump, when a contact table is \
+         rebuilt); on the reproduction ring it is 3–7 µm of Sd where halving the step moves \
+         Sd by 18–78 µm. The coarse/fine pair of `--step-check` sees both.{}\n",
+        if controlled {
+            " The steps here are controlled midpoint steps, one order more accurate than the \
+             Euler steps this estimates: an upper bound."
+        } else {
+            ""
+        }
+    );
+    let _ = writeln!(
+        s,
+        "| measure at the horizon | reported | estimated numerical error | sample sd | \
+         error / sample sd |"
+    );
+    let _ = writeln!(s, "|---|---:|---:|---:|---:|");
+    for m in crate::planner::numerical_error::forecast_errors(f) {
+        let (scale, unit, digits) = if m.what.contains("area") {
+            (1e-6, "mm²", 1)
+        } else {
+            (MM, "mm", 3)
+        };
+        let v = |x: f64, d: usize| {
+            if x.is_finite() {
+                format!("{} {unit}", num(x / scale, d))
+            } else {
+                "–".to_string()
+            }
+        };
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} |",
+            cell(&m.what),
+            v(m.reported, digits),
+            v(m.error, digits + 1),
+            v(m.sample_sd, digits),
+            num(m.error.abs() / m.sample_sd, 2)
         );
     }
     let _ = writeln!(s);

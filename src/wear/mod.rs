@@ -18,6 +18,7 @@ pub mod load;
 pub mod patch;
 pub mod step;
 pub mod step_control;
+pub mod step_error;
 pub mod update;
 
 pub use evolution::{

@@ -57,3 +57,4 @@ mod virtual_track_wear;
 mod wear_core;
 mod wear_drivers;
 mod wear_seizure;
+mod wear_step_error;

@@ -147,6 +147,7 @@ fn output(s: u32) -> SampleOutput {
                     qr_m: 10.8e-3 - peak,
                     diameter_m: 0.85 - 2.0 * peak,
                     radius_loss_m: peak * 0.5,
+                    sd_error_m: peak * 0.05,
                 });
             }
         }
@@ -166,6 +167,8 @@ fn output(s: u32) -> SampleOutput {
                 side_wear_m: peak,
                 wear_45_m: peak * 0.7,
                 worn_area_m2: peak * 10e-3,
+                side_wear_error_m: peak * 0.1,
+                worn_area_error_m2: peak * 1e-3,
             });
         }
     }
@@ -930,8 +933,8 @@ fn the_summary_counts_the_solves_by_outcome() {
     );
 }
 
-/// The summary's numerical-error section (issue 15): without a step check it says how to get
-/// one; with one it lists each measure's coarse and fine value, the estimate 2 |coarse − fine|
+/// The summary's numerical-error section (issue 15): every run states the path estimate and
+/// how to get a second one; with one it lists each measure's coarse and fine value, the estimate 2 |coarse − fine|
 /// and its ratio to the sample sd (recounted here: Sd 29.47 against 29.66 mm is 0.380 mm,
 /// 0.40 of a 0.94 mm sd; a worn area of 72.6 against 85.0 mm² is 24.8 mm²).
 #[test]
@@ -943,8 +946,25 @@ fn the_summary_states_the_numerical_error_of_a_step_check() {
         "{plain}"
     );
     assert!(
-        plain.contains("Not estimated: `railwear run --step-check`"),
+        plain.contains("A second estimate: `railwear run --step-check`"),
         "{plain}"
+    );
+    // The path estimate of every run: the synthetic records give each wheel an Sd error of
+    // 0.05 × its peak depth, i.e. 0.025 × its Sd loss from 32.5 mm, so the worst class's
+    // mean error is 0.025 × (32.5 mm − its mean Sd).
+    let row = plain
+        .lines()
+        .skip_while(|l| !l.starts_with("| measure at the horizon | reported | estimated"))
+        .nth(2)
+        .expect("a path-estimate row");
+    let mm = |cell: &str| -> f64 { cell.trim().trim_end_matches(" mm").parse().unwrap() };
+    let cells: Vec<&str> = row.split('|').collect();
+    assert!(cells[1].contains("Sd mean of"), "{row}");
+    let (reported, error) = (mm(cells[2]), mm(cells[3]));
+    assert!(
+        (error - 0.025 * (32.5 - reported)).abs() < 2e-4,
+        "{row}: expected {}",
+        0.025 * (32.5 - reported)
     );
     let check = StepCheck {
         measures: vec![

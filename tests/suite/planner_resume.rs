@@ -135,7 +135,8 @@ fn killed_three_times_at_random_moments_and_resumed_gives_the_uninterrupted_byte
     // Kill moments: (1) at a random time in the first 40 % of a run (before any sample
     // finished: the resume starts over); (2) a random 0–300 ms after the first finished
     // sample (of the 7 s or so before the next ones); (3) at a random time 5–30 % of a run
-    // into the resumed run, which continues from the kept sample.
+    // into the resumed run, which continues from the kept sample (or when it has finished
+    // one more sample, if that comes first).
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(20_261_222);
     let out = dir.join("resumed");
     let mut kept = Vec::new();
@@ -151,7 +152,16 @@ fn killed_three_times_at_random_moments_and_resumed_gives_the_uninterrupted_byte
             }
             _ => {
                 let range = if kill == 0 { 0.02..0.4 } else { 0.05..0.3 };
-                std::thread::sleep(whole.mul_f64(rng.random_range(range)));
+                // Or, in the resumed run, as soon as it finished a sample beyond those kept:
+                // the reference's time is measured on a machine that may be busier than
+                // during the resumed run, which then gets that far sooner.
+                let deadline = Instant::now() + whole.mul_f64(rng.random_range(range));
+                let more = kept.last().map_or(usize::MAX, |&k| k + 1);
+                while Instant::now() < deadline
+                    && staging_of(&out).is_none_or(|s| finished_in(&s) < more)
+                {
+                    std::thread::sleep(Duration::from_millis(5));
+                }
             }
         }
         assert!(

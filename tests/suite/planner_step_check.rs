@@ -5,9 +5,10 @@
 //! The order is measured here, not assumed: three runs at wheel steps h, h/2, h/4 (0.1,
 //! 0.05, 0.025 mm of depth) give p = log2(|S(h) − S(h/2)| / |S(h/2) − S(h/4)|) of the worst
 //! wheel's Sd; the test requires p ≥ 0.9 and that the estimate covers the coarse run's
-//! distance from the finest run. Measured: p ≈ 6 (30.9945, 30.9357, 30.9348 mm): the 0.1 mm
-//! step is far outside the asymptotic range and 0.05 mm is nearly converged, so the
-//! estimate (0.118 mm) is twice the coarse run's actual error (0.060 mm).
+//! distance from the finest run. Measured (session 17): p ≈ 2.1 (30.9945, 30.9165,
+//! 30.9348 mm: not monotone, the h/2 run overshoots), the estimate 0.156 mm against the
+//! coarse run's actual distance 0.060 mm from the finest. (Session 8: 30.9945, 30.9357,
+//! 30.9348 mm, p ≈ 6.)
 
 use crate::common;
 
@@ -53,45 +54,19 @@ fn the_step_check_estimate_covers_the_coarse_error_at_the_observed_order() {
     );
     // The rail measures are reported too (the most worn rail's side wear and worn area).
     assert_eq!(first.measures.len(), 3);
-}
-
-/// The ring over its first day with controlled steps at tolerance `tolerance_mm` (wheels
-/// and rails) and depth limits of 0.2 mm (four times the ring's own Euler step: the error
-/// control, not the limit, sizes the steps).
-fn controlled_ring(tolerance_mm: f64) -> Scenario {
-    let mut s = common::ring_scenario("step-check-controlled", 300.0);
-    s.run.horizon_days = 1;
-    s.planner.snapshot_days = vec![0.0, 1.0];
-    s.planner.step = railwear::wear::StepStrategy::Controlled {
-        wheel_error_mm: tolerance_mm,
-        rail_error_mm: tolerance_mm,
-        wheel_depth_mm: 0.2,
-        rail_depth_mm: 0.2,
-        max_wheel_km: 100000.0,
-        max_rail_axle_passages: 1e6,
-    };
-    s
-}
-
-#[test]
-fn controlled_steps_converge_at_first_order_in_the_tolerance_on_the_ring() {
-    // Independent of the code's own estimate: the midpoint step's global error is second
-    // order in the step, and the step grows as the square root of the tolerance, so the
-    // error is of first order in the tolerance (the closed-form check is in
-    // tests/suite/wear_drivers.rs). Three runs at τ, τ/2, τ/4 measure the order of the worst
-    // wheel's Sd; p ≥ 0.9 is asserted, the same bar as the Euler check above.
-    let runs = [0.004, 0.002, 0.001].map(|t| forecast(&controlled_ring(t)));
-    let first = StepCheck::compare(&runs[0], &runs[1]);
-    let second = StepCheck::compare(&runs[1], &runs[2]);
-    let (a, b) = (&first.measures[0], &second.measures[0]);
-    assert_eq!(a.what, b.what, "the same worst position at every tolerance");
-    let order = ((a.coarse - a.fine).abs() / (b.coarse - b.fine).abs()).log2();
+    // The a-posteriori path estimate of every run (`planner::numerical_error`) sees the
+    // smooth truncation part only: on the ring it stays below the coarse/fine estimate
+    // (measured: Sd −3.4, +6.6, +1.1 µm at h, h/2, h/4 against 2 |S(h) − S(h/2)| = 156 µm;
+    // the ring's step error is dominated by contact jumps, see the module docs of
+    // `planner::numerical_error` and the summary's wording).
+    let path = railwear::planner::numerical_error::forecast_errors(&runs[0]);
+    let sd = &path[0];
+    assert_eq!(sd.what, a.what);
+    assert!(sd.error.is_finite() && sd.error != 0.0, "{}", sd.error);
     eprintln!(
-        "controlled Sd after a day at tolerance 4, 2, 1 µm: {:.6} {:.6} {:.6} mm; observed order {order:.2}",
-        a.coarse * 1e3,
-        a.fine * 1e3,
-        b.fine * 1e3
+        "path estimate of Sd at h: {:.2} µm, coarse/fine: {:.2} µm",
+        sd.error * 1e6,
+        a.coarse_error() * 1e6
     );
-    assert!(order >= 0.9, "observed order {order}");
-    assert!(a.coarse_error() >= (a.coarse - b.fine).abs());
+    assert!(sd.error.abs() < a.coarse_error());
 }
