@@ -227,7 +227,7 @@ pub fn read_samples(dir: &Path) -> Result<Vec<SampleRecord>, CheckpointError> {
     for entry in entries {
         let path = entry.map_err(io(&folder))?.path();
         let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("");
-        if name.starts_with('.') || !name.ends_with(".json") {
+        if !is_sample_file(name) {
             continue;
         }
         if records.len() >= MAX_SAMPLE_FILES {
@@ -244,13 +244,15 @@ pub fn count_samples(dir: &Path) -> usize {
     std::fs::read_dir(dir.join(SAMPLES_DIR)).map_or(0, |entries| {
         entries
             .filter_map(Result::ok)
-            .filter(|e| {
-                let name = e.file_name();
-                let name = name.to_string_lossy();
-                !name.starts_with('.') && name.ends_with(".json")
-            })
+            .filter(|e| is_sample_file(&e.file_name().to_string_lossy()))
             .count()
     })
+}
+
+/// Whether a file of the samples folder is a finished sample's record: a `.json` file that
+/// is not a hidden temporary one (records are written to `.NAME.tmp` and renamed).
+fn is_sample_file(name: &str) -> bool {
+    !name.starts_with('.') && name.ends_with(".json")
 }
 
 fn read_sample(path: &Path) -> Result<SampleRecord, CheckpointError> {

@@ -138,12 +138,13 @@ impl OutputDir {
                 pid: busy.pid,
             });
         }
-        let count = |s: &Staging| crate::planner::checkpoint::count_samples(&s.path);
+        // Each staging folder's finished samples, counted once.
         let best = all
             .iter()
-            .filter(|s| count(s) > 0)
-            .max_by_key(|s| (count(s), s.pid))
-            .cloned();
+            .map(|s| (crate::planner::checkpoint::count_samples(&s.path), s))
+            .filter(|(n, _)| *n > 0)
+            .max_by_key(|(n, s)| (*n, s.pid))
+            .map(|(_, s)| s.clone());
         for old in all
             .iter()
             .filter(|s| best.as_ref().is_none_or(|b| b.path != s.path))
