@@ -562,18 +562,7 @@ fn numerical_error_section(s: &mut String, f: &Forecast, check: Option<&StepChec
     );
     let _ = writeln!(s, "|---|---:|---:|---:|---:|---:|");
     for m in &check.measures {
-        let (scale, unit, digits) = if m.what.contains("area") {
-            (1e-6, "mm²", 1)
-        } else {
-            (MM, "mm", 3)
-        };
-        let v = |x: f64| {
-            if x.is_finite() {
-                format!("{} {unit}", num(x / scale, digits))
-            } else {
-                "–".to_string()
-            }
-        };
+        let v = |x: f64| with_unit(&m.what, x, 0);
         let _ = writeln!(
             s,
             "| {} | {} | {} | {} | {} | {} |",
@@ -605,7 +594,8 @@ fn path_error_table(s: &mut String, f: &Forecast) {
          Sd by 18–78 µm. The coarse/fine pair of `--step-check` sees both.{}\n",
         if controlled {
             " The steps here are controlled midpoint steps, one order more accurate than the \
-             Euler steps this estimates: an upper bound."
+             Euler steps of the same sizes this estimates: for them it overstates the smooth \
+             part."
         } else {
             ""
         }
@@ -617,29 +607,33 @@ fn path_error_table(s: &mut String, f: &Forecast) {
     );
     let _ = writeln!(s, "|---|---:|---:|---:|---:|");
     for m in crate::planner::numerical_error::forecast_errors(f) {
-        let (scale, unit, digits) = if m.what.contains("area") {
-            (1e-6, "mm²", 1)
-        } else {
-            (MM, "mm", 3)
-        };
-        let v = |x: f64, d: usize| {
-            if x.is_finite() {
-                format!("{} {unit}", num(x / scale, d))
-            } else {
-                "–".to_string()
-            }
-        };
+        let v = |x: f64, extra: usize| with_unit(&m.what, x, extra);
         let _ = writeln!(
             s,
             "| {} | {} | {} | {} | {} |",
             cell(&m.what),
-            v(m.reported, digits),
-            v(m.error, digits + 1),
-            v(m.sample_sd, digits),
+            v(m.reported, 0),
+            v(m.error, 1),
+            v(m.sample_sd, 0),
             num(m.error.abs() / m.sample_sd, 2)
         );
     }
     let _ = writeln!(s);
+}
+
+/// A value of a numerical-error table in its unit — mm² (1 decimal) for a measure named an
+/// area, else mm (3 decimals) — with `extra` more decimals; "–" when undefined.
+fn with_unit(what: &str, x: f64, extra: usize) -> String {
+    let (scale, unit, digits) = if what.contains("area") {
+        (1e-6, "mm²", 1)
+    } else {
+        (MM, "mm", 3)
+    };
+    if x.is_finite() {
+        format!("{} {unit}", num(x / scale, digits + extra))
+    } else {
+        "–".to_string()
+    }
 }
 
 /// A small positive number in scientific notation with two significant digits.

@@ -116,6 +116,26 @@ pub struct StepError {
     pub minimum: f64,
 }
 
+/// The depth limits and caps of the adaptive and controlled strategies, each with its
+/// minimum ([`StepStrategy::validate`]).
+fn depth_limits(
+    wheel_depth_mm: f64,
+    rail_depth_mm: f64,
+    max_wheel_km: f64,
+    max_rail_axle_passages: f64,
+) -> Vec<(&'static str, f64, f64)> {
+    vec![
+        ("wheel_depth_mm", wheel_depth_mm, MIN_STEP_DEPTH_MM),
+        ("rail_depth_mm", rail_depth_mm, MIN_STEP_DEPTH_MM),
+        ("max_wheel_km", max_wheel_km, MIN_STEP_KM),
+        (
+            "max_rail_axle_passages",
+            max_rail_axle_passages,
+            MIN_STEP_PASSAGES,
+        ),
+    ]
+}
+
 impl StepStrategy {
     pub fn validate(&self) -> Result<(), StepError> {
         let values: Vec<(&'static str, f64, f64)> = match *self {
@@ -131,16 +151,12 @@ impl StepStrategy {
                 rail_depth_mm,
                 max_wheel_km,
                 max_rail_axle_passages,
-            } => vec![
-                ("wheel_depth_mm", wheel_depth_mm, MIN_STEP_DEPTH_MM),
-                ("rail_depth_mm", rail_depth_mm, MIN_STEP_DEPTH_MM),
-                ("max_wheel_km", max_wheel_km, MIN_STEP_KM),
-                (
-                    "max_rail_axle_passages",
-                    max_rail_axle_passages,
-                    MIN_STEP_PASSAGES,
-                ),
-            ],
+            } => depth_limits(
+                wheel_depth_mm,
+                rail_depth_mm,
+                max_wheel_km,
+                max_rail_axle_passages,
+            ),
             StepStrategy::Controlled {
                 wheel_error_mm,
                 rail_error_mm,
@@ -148,18 +164,19 @@ impl StepStrategy {
                 rail_depth_mm,
                 max_wheel_km,
                 max_rail_axle_passages,
-            } => vec![
-                ("wheel_error_mm", wheel_error_mm, MIN_STEP_ERROR_MM),
-                ("rail_error_mm", rail_error_mm, MIN_STEP_ERROR_MM),
-                ("wheel_depth_mm", wheel_depth_mm, MIN_STEP_DEPTH_MM),
-                ("rail_depth_mm", rail_depth_mm, MIN_STEP_DEPTH_MM),
-                ("max_wheel_km", max_wheel_km, MIN_STEP_KM),
-                (
-                    "max_rail_axle_passages",
+            } => {
+                let mut v = vec![
+                    ("wheel_error_mm", wheel_error_mm, MIN_STEP_ERROR_MM),
+                    ("rail_error_mm", rail_error_mm, MIN_STEP_ERROR_MM),
+                ];
+                v.extend(depth_limits(
+                    wheel_depth_mm,
+                    rail_depth_mm,
+                    max_wheel_km,
                     max_rail_axle_passages,
-                    MIN_STEP_PASSAGES,
-                ),
-            ],
+                ));
+                v
+            }
         };
         for (parameter, value, minimum) in values {
             if !(value.is_finite() && value >= minimum) {
