@@ -220,3 +220,16 @@ fn a_right_curve_solved_as_its_mirror_image_gives_the_loads_solved_as_given() {
     let (outer, inner) = (a.wheels[0].max_depth(), a.wheels[1].max_depth());
     assert!(outer != inner);
 }
+
+#[test]
+fn the_bundled_vehicles_are_their_own_mirror_images_so_the_frame_applies() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for name in ["sirio", "a32", "manchester", "minuetto"] {
+        let file = root.join(format!("fleets/vehicles/{name}.toml"));
+        let model = VehicleModel::load(&file).unwrap();
+        assert!(model.is_mirror_symmetric(), "{name}");
+        // The statics' preloads of paired elements must agree to the bit with a payload too.
+        let loaded = model.with_payload(5000.0).unwrap();
+        assert!(loaded.is_mirror_symmetric(), "{name} with 5 t of payload");
+    }
+}
