@@ -120,16 +120,13 @@ impl ContactTableKey {
     /// The key of the mirror-image wheelset: wheels and rails swapped side for side, the yaw
     /// and the shift range negated.
     pub fn mirrored(&self) -> Self {
-        let [wl, wr] = self.wheels;
-        let [rl, rr] = self.rails;
-        Self {
-            wheels: [wr, wl],
-            rails: [rr, rl],
-            yaw_nrad: -self.yaw_nrad,
-            from_nm: -self.to_nm,
-            to_nm: -self.from_nm,
-            ..*self
-        }
+        let mut out = *self;
+        out.wheels.swap(0, 1);
+        out.rails.swap(0, 1);
+        out.yaw_nrad = -self.yaw_nrad;
+        out.from_nm = -self.to_nm;
+        out.to_nm = -self.from_nm;
+        out
     }
 
     pub fn new(geometry: &ContactGeometry, range: &ShiftRange) -> Self {

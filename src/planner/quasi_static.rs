@@ -234,14 +234,11 @@ impl CurveCase {
     /// and lubrication swapped side for side (cant is the outer rail's raise and follows the
     /// radius's sign).
     pub fn mirrored(&self) -> Self {
-        let [left, right] = self.friction;
-        let [lub_left, lub_right] = self.lubrication;
-        CurveCase {
-            radius_m: -self.radius_m,
-            friction: [right, left],
-            lubrication: [lub_right, lub_left],
-            ..*self
-        }
+        let mut out = *self;
+        out.radius_m = -self.radius_m;
+        out.friction.swap(0, 1);
+        out.lubrication.swap(0, 1);
+        out
     }
 
     /// The circular curve of the steady-curving solve.
@@ -310,11 +307,8 @@ impl SolveFrame {
         match self {
             SolveFrame::AsGiven => (*case, Cow::Borrowed(rails)),
             SolveFrame::Mirrored => {
-                let [left, right] = rails.profiles.clone();
-                let rails = Rails {
-                    profiles: [right, left],
-                    ..rails.clone()
-                };
+                let mut rails = rails.clone();
+                rails.profiles.swap(0, 1);
                 (case.mirrored(), Cow::Owned(rails))
             }
         }
@@ -345,6 +339,20 @@ impl<'a> QuasiStaticCore<'a> {
     pub fn solving_right_curves_as_given(mut self) -> Self {
         self.mirror_right_curves = false;
         self
+    }
+
+    /// The frame `case` is solved in, the case in that frame and the vehicle on the rails
+    /// placed in it ([`SolveFrame`], [`cell_vehicle`]); the wheels in fleet order.
+    fn framed_vehicle(
+        &mut self,
+        wheels: (&[Profile], &[Profile]),
+        rails: &Rails,
+        case: &CurveCase,
+    ) -> Result<(SolveFrame, CurveCase, CellVehicle), EvolutionError> {
+        let frame = self.frame_of(case);
+        let (case, rails) = frame.place(case, rails);
+        let vehicle = cell_vehicle(self.models, wheels, &rails, &case, frame, &mut self.cache)?;
+        Ok((frame, case, vehicle))
     }
 
     /// The frame `case` is solved in ([`SolveFrame`]).
@@ -383,20 +391,12 @@ impl<'a> QuasiStaticCore<'a> {
         case: &CurveCase,
         start: &WarmStart,
     ) -> Result<WarmStart, EvolutionError> {
-        let frame = self.frame_of(case);
-        let (case, rails) = frame.place(case, rails);
+        let (_, case, vehicle) = self.framed_vehicle((geometry, geometry), rails, case)?;
         let CellVehicle {
             model,
             settings,
             contacts,
-        } = cell_vehicle(
-            self.models,
-            (geometry, geometry),
-            &rails,
-            &case,
-            frame,
-            &mut self.cache,
-        )?;
+        } = vehicle;
         let curve = case.curving();
         follow_equilibrium(&model, &contacts, &curve, &settings, start)
             .map(|s| s.warm_start())
@@ -417,21 +417,13 @@ impl<'a> QuasiStaticCore<'a> {
         allow_settling: bool,
         start: Option<&WarmStart>,
     ) -> Result<CellLoads, EvolutionError> {
-        let frame = self.frame_of(case);
-        let (case, solve_rails) = frame.place(case, rails);
+        let (frame, case, vehicle) = self.framed_vehicle((wheels, geometry), rails, case)?;
         let case = &case;
         let CellVehicle {
             model,
             settings,
             contacts,
-        } = cell_vehicle(
-            self.models,
-            (wheels, geometry),
-            &solve_rails,
-            case,
-            frame,
-            &mut self.cache,
-        )?;
+        } = vehicle;
         let axles = model.wheelsets.len();
         let provider_err = |e: &dyn std::fmt::Display| EvolutionError::Provider(e.to_string());
         let curve = case.curving();

@@ -182,13 +182,10 @@ pub struct TableRequest<'a> {
 impl TableKey {
     /// The key of the mirror-image wheelset (wheels and rails swapped side for side).
     fn mirrored(&self) -> Self {
-        let [wl, wr] = self.wheels;
-        let [rl, rr] = self.rails;
-        Self {
-            wheels: [wr, wl],
-            rails: [rr, rl],
-            ..*self
-        }
+        let mut out = *self;
+        out.wheels.swap(0, 1);
+        out.rails.swap(0, 1);
+        out
     }
 }
 
