@@ -35,6 +35,8 @@ use crate::wear::step_error::EulerError;
 #[derive(Debug, Clone, Default)]
 pub struct StateErrors {
     paths: Vec<EulerError>,
+    /// Each noted state's position (increasing).
+    positions: Vec<f64>,
     /// `settled[i][k]`: the final error of measure `k` at state `i` (all states but the last).
     settled: Vec<Vec<f64>>,
     /// `provisional[i][k]`: its error from the states up to `i` alone.
@@ -66,11 +68,21 @@ impl StateErrors {
             self.settled.push(before);
         }
         self.provisional.push(now);
+        self.positions.push(position);
+    }
+
+    /// The error of measure `k` at `position`: from the state covering it and the one before
+    /// (see the type's docs); beyond the last state (a stationary trajectory), the last's.
+    pub fn at(&self, position: f64, k: usize) -> f64 {
+        match covering(&self.positions, position) {
+            Some((c, f)) => self.covered_by(c, f, k),
+            None => self.at_state(self.len().saturating_sub(1), k),
+        }
     }
 
     /// The error of measure `k` at a read covered by state `c` (the first state at or past
     /// the read), a fraction `f` of the way from state c − 1 to c (0 for c = 0: the start).
-    pub fn covered_by(&self, c: usize, f: f64, k: usize) -> f64 {
+    fn covered_by(&self, c: usize, f: f64, k: usize) -> f64 {
         if c == 0 {
             return 0.0;
         }
@@ -94,7 +106,7 @@ impl StateErrors {
 
 /// The covering state of a read at `x` among increasing state positions `d` — the first at
 /// or past it — and the fraction of the way from the state before; `None` beyond the last.
-pub fn covering(d: &[f64], x: f64) -> Option<(usize, f64)> {
+fn covering(d: &[f64], x: f64) -> Option<(usize, f64)> {
     let c = d.partition_point(|&v| v < x);
     if c >= d.len() {
         return None;
@@ -196,13 +208,12 @@ mod tests {
         let mut first_seen = vec![None; reads.len()];
         for (n, (xi, mi)) in x.iter().zip(&m).enumerate() {
             errors.note(*xi, mi);
-            for (r, &at) in reads.iter().enumerate() {
-                if let Some((c, f)) = covering(&x[..=n], at) {
-                    let v = errors.covered_by(c, f, 0);
-                    match first_seen[r] {
-                        None => first_seen[r] = Some(v),
-                        Some(seen) => assert_eq!(seen, v, "read at {at} after state {n}"),
-                    }
+            // Reads the states so far reach (beyond the last is a stationary trajectory's).
+            for (r, &at) in reads.iter().enumerate().filter(|(_, &at)| at <= *xi) {
+                let v = errors.at(at, 0);
+                match first_seen[r] {
+                    None => first_seen[r] = Some(v),
+                    Some(seen) => assert_eq!(seen, v, "read at {at} after state {n}"),
                 }
             }
         }

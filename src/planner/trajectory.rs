@@ -39,7 +39,7 @@
 
 use crate::contact::ProfileId;
 use crate::planner::load_core::LoadCore;
-use crate::planner::numerical_error::{covering, StateErrors};
+use crate::planner::numerical_error::StateErrors;
 use crate::planner::quasi_static::{CellLoads, CurveCase};
 use crate::planner::rail_wheels::RailWheelState;
 use crate::planner::record::{
@@ -242,6 +242,18 @@ impl<K: TrajectoryKind> Trajectory<K> {
         }
         self.note_errors();
         self.stop.clone().unwrap_or(TrajectoryEnd::Reached)
+    }
+
+    /// The estimated Euler error of tracked measure `k` ([`TrajectoryKind::tracked`]) at
+    /// `position`, or why the trajectory does not reach it (`kind` names its steps).
+    fn error_at(&self, k: usize, position: f64, kind: &str) -> Result<f64, String> {
+        locate(
+            self.steps.iter().map(K::position),
+            position,
+            self.stop.as_ref(),
+            kind,
+        )?;
+        Ok(self.errors.at(position, k))
     }
 
     /// Notes the tracked measures of every state found since the last call.
@@ -1077,13 +1089,7 @@ impl<'a> WheelTrajectory<'a> {
     /// The estimated Euler error of wheel `w`'s Sd at reference distance `x_m` (m, signed:
     /// positive where the true Sd is larger), interpolated as the measures are.
     pub fn sd_error_at(&self, w: usize, x_m: f64) -> Result<f64, String> {
-        self.locate(x_m)?;
-        let d: Vec<f64> = self.steps.iter().map(|s| s.distance_m).collect();
-        Ok(match covering(&d, x_m) {
-            Some((c, f)) => self.errors.covered_by(c, f, w),
-            // Beyond a stationary trajectory's last state (locate refused the others).
-            None => self.errors.at_state(d.len() - 1, w),
-        })
+        self.error_at(w, x_m, "wheel")
     }
 
     fn locate(&self, x_m: f64) -> Result<(usize, f64), String> {
@@ -1576,17 +1582,9 @@ impl<'a> RailTrajectory<'a> {
     /// The estimated Euler error of rail `k`'s side wear (m) and worn area (m²) at reference
     /// passages (signed: positive where the true wear is larger).
     pub fn errors_at(&self, k: usize, passages: f64) -> Result<(f64, f64), String> {
-        locate(
-            self.steps.iter().map(|s| s.passages),
-            passages,
-            self.stop.as_ref(),
-            "rail",
-        )?;
-        let d: Vec<f64> = self.steps.iter().map(|s| s.passages).collect();
-        let read = |m: usize| match covering(&d, passages) {
-            Some((c, f)) => self.errors.covered_by(c, f, m),
-            None => self.errors.at_state(d.len() - 1, m),
-        };
-        Ok((read(2 * k), read(2 * k + 1)))
+        Ok((
+            self.error_at(2 * k, passages, "rail")?,
+            self.error_at(2 * k + 1, passages, "rail")?,
+        ))
     }
 }
