@@ -103,12 +103,7 @@ impl OutputDir {
                     samples,
                 });
             }
-            eprintln!(
-                "removing {} (left by process {}, which has ended)",
-                old.path.display(),
-                old.pid
-            );
-            std::fs::remove_dir_all(&old.path).map_err(io(&old.path))?;
+            remove_dead_staging(&old)?;
         }
         let staging = own_staging(target);
         if staging.exists() {
@@ -149,12 +144,7 @@ impl OutputDir {
             .iter()
             .filter(|s| best.as_ref().is_none_or(|b| b.path != s.path))
         {
-            eprintln!(
-                "removing {} (left by process {}, which has ended)",
-                old.path.display(),
-                old.pid
-            );
-            std::fs::remove_dir_all(&old.path).map_err(io(&old.path))?;
+            remove_dead_staging(old)?;
         }
         let stopped = is_stopped_run(target);
         let finished_target = !stopped && !is_empty_or_missing(target)?;
@@ -229,6 +219,16 @@ impl OutputDir {
         self.committed = true;
         Ok(self.target.clone())
     }
+}
+
+/// Removes the staging folder of a process that has ended, saying so.
+fn remove_dead_staging(old: &Staging) -> Result<(), OutputError> {
+    eprintln!(
+        "removing {} (left by process {}, which has ended)",
+        old.path.display(),
+        old.pid
+    );
+    std::fs::remove_dir_all(&old.path).map_err(io(&old.path))
 }
 
 /// This process's staging folder for `target`.
