@@ -420,7 +420,8 @@ fn check(reader: &Reader, bytes: Vec<u8>) -> Result<bool, TestCaseError> {
 /// \" \\`, `\xHH`, `\uXXXX`, `\UXXXXXXXX`; TOML 1.1's `\e` and `\x` included, which the
 /// `toml` crate reads): a mutation that inserts a backslash into a file name turns the next
 /// characters into one, and the reader's error then shows the decoded name. An escape that
-/// does not decode is kept as written.
+/// does not decode is kept as written. Written here rather than left to the `toml` crate: a
+/// mutated input is mostly not valid TOML, and its strings must be decoded all the same.
 fn decode_toml_escapes(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
     let mut chars = text.chars().peekable();
