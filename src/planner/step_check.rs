@@ -58,8 +58,8 @@ pub fn scaled(step: &StepStrategy, factor: f64) -> StepStrategy {
             max_wheel_km,
             max_rail_axle_passages,
         } => StepStrategy::Controlled {
-            wheel_error_mm: factor * wheel_error_mm,
-            rail_error_mm: factor * rail_error_mm,
+            wheel_error_mm: wheel_error_mm.map(|e| factor * e),
+            rail_error_mm: rail_error_mm.map(|e| factor * e),
             wheel_depth_mm: factor * wheel_depth_mm,
             rail_depth_mm: factor * rail_depth_mm,
             max_wheel_km: factor * max_wheel_km,

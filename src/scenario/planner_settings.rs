@@ -10,7 +10,9 @@
 //! step = { strategy = "adaptive", wheel_depth_mm = 0.1, rail_depth_mm = 0.2,
 //!          max_wheel_km = 2000.0, max_rail_axle_passages = 200000.0 }
 //!                                          # or { strategy = "controlled", wheel_error_mm,
-//!                                          # rail_error_mm, + the adaptive keys as limits }
+//!                                          # rail_error_mm (each optional: a side without
+//!                                          # one takes Euler steps), + the adaptive keys
+//!                                          # as limits }
 //! wheel_nodes = 300                        # profile points after each update
 //! rail_nodes = 300
 //! wheel_positions = "each"                 # or "vehicle_mean" (one profile per vehicle)
@@ -58,8 +60,9 @@
 //!   changes by per step, with fewer steps.
 //! * **Step strategy**: `adaptive` (Euler steps sized by the depth limit), `constant`, or
 //!   `controlled`: midpoint steps sized so that their estimate of the Euler step's error on
-//!   the maintenance measures meets `wheel_error_mm` / `rail_error_mm` per step, the
-//!   adaptive keys bounding the step ([`crate::wear::step_control`]). Controlled steps
+//!   the maintenance measures meets `wheel_error_mm` / `rail_error_mm` per step (a side
+//!   whose tolerance is left out takes the adaptive Euler steps), the adaptive keys
+//!   bounding the step ([`crate::wear::step_control`]). Controlled steps
 //!   converge (first order in the tolerance) at several times the cost (README, "Planner
 //!   cost").
 //! * **Payload states**: the vehicles carry their type's mean payload (1, default), or the

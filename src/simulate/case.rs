@@ -6,11 +6,14 @@
 //! vehicle = "../../fleets/vehicles/sirio.toml"
 //! section = "../sections/florence_av08.toml"
 //! speed_kmh = 14.0
-//! rail = "../rails/uic60_1in40.csv"     # optional: both rails' initial profile (default UIC60
-//! 1:40) wheel = "../../fleets/wheels/s1002.csv" # optional: the evolving wheel (default: the
-//! vehicle's) tracked_rail = "high"                 # high | low | left | right: the rail that
-//! wears payload_kg = 4750.0                   # optional mean payload: loaded dynamics, gross
-//! tonnes creep = "polach"                      # polach | she | linear (dynamics)
+//! rail = "../rails/uic60_1in40.csv"     # optional: both rails' initial profile (default
+//!                                       # UIC60 1:40)
+//! wheel = "../../fleets/wheels/s1002.csv" # optional: the evolving wheel (default: the
+//!                                       # vehicle's)
+//! tracked_rail = "high"                 # high | low | left | right: the rail that wears
+//! payload_kg = 4750.0                   # optional mean payload: loaded dynamics, gross
+//!                                       # tonnes
+//! creep = "polach"                      # polach | she | linear (dynamics)
 //!
 //! [[friction]]                          # the load collective's friction (seed 001 §4.3)
 //! high_rail = 0.15                      # on the high (outer) rail
@@ -31,11 +34,12 @@
 //! window_m = [60.0, 160.0]              # optional: stations sampled for wear (default: all)
 //! sample_step_m = 0.5
 //! smoothing = { method = "gaussian", sigma_mm = 1.0 }   # optional (or moving_average, window_mm)
-//! step = { strategy = "adaptive", wheel_depth_mm = 0.1, rail_depth_mm = 0.05, max_wheel_km =
-//! 2000.0, max_rail_axle_passages = 3000.0 } step_depth = "raw"                    # or "smoothed":
-//! the limit bounds the smoothed depth rail_lubrication = { high_rail = "deliberate", low_rail =
-//!                                       "natural" }  # optional (default dry): # the Archard map's
-//!                                       factor per rail (seed 001 §4.5)
+//! step = { strategy = "adaptive", wheel_depth_mm = 0.1, rail_depth_mm = 0.05,
+//!          max_wheel_km = 2000.0, max_rail_axle_passages = 3000.0 }
+//! step_depth = "raw"                    # or "smoothed": the limit bounds the smoothed depth
+//! rail_lubrication = { high_rail = "deliberate", low_rail = "natural" }
+//!                                       # optional (default dry): the Archard map's factor
+//!                                       # per rail (seed 001 §4.5)
 //!
 //! [run]
 //! mode = "rail"                         # rail | wheel | combined (seed 000 Fig. 8)

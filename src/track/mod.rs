@@ -46,9 +46,11 @@
 //! step_m = 0.25                    # default 0.25 m
 //! published_sides = "one"          # or "two" (see psd)
 //! [spectrum]
-//! model = "fra"                    # "fra" (class 1–6), "german" / "b176" (level), "sncf"
-//! (quality) class = 4                        # optional overrides: a_a_cm2_rad_per_m,
-//! omega_s_rad_per_m, … ```
+//! model = "fra"                    # "fra" (class 1–6), "german" / "b176" (level),
+//!                                  # "sncf" (quality)
+//! class = 4                        # optional overrides: a_a_cm2_rad_per_m,
+//!                                  # omega_s_rad_per_m, …
+//! ```
 
 pub mod element;
 pub mod error;

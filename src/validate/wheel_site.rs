@@ -10,12 +10,14 @@
 //! [[wheel_site]]
 //! name = "Minuetto, S1002 on the mean line"
 //! scenario = "minuetto_scenario.toml"   # relative to this file
-//! measure = "sd_mm"                     # sd_mm (falls to the limit) | qr_mm (falls) | sh_mm
-//! (rises) limit = 22.0                          # in the measure's unit
+//! measure = "sd_mm"                     # sd_mm (falls to the limit) | qr_mm (falls)
+//!                                       # | sh_mm (rises)
+//! limit = 22.0                          # in the measure's unit
 //! measured_km = 80000.0                 # the field's distance to the limit
 //! ratio_band = [0.75, 1.25]             # accepted predicted/measured distance
-//! max_km = 240000.0                     # stop there if the limit is not reached (default 3 ×
-//! measured) source = "seed 002 §5"
+//! max_km = 240000.0                     # stop there if the limit is not reached
+//!                                       # (default 3 × measured)
+//! source = "seed 002 §5"
 //! ```
 //!
 //! Units as in the keys (mm, km); every bad value is an error naming the file, the key and

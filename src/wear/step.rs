@@ -41,10 +41,15 @@ pub enum StepStrategy {
     /// the tolerance ([`controlled_step_factor`]). The midpoint step taken is one order more
     /// accurate than the Euler step the estimate describes (local extrapolation), so the
     /// tolerance bounds the error from above. The depth limits and caps bound the step as in
-    /// `adaptive` (and, in the planner, the age of a wheelset's contact table).
+    /// `adaptive` (and, in the planner, the age of a wheelset's contact table). Each
+    /// tolerance is optional: a side without one (wheels or rails) takes the adaptive Euler
+    /// steps of its depth limit, so the rails' steps can be controlled where they are cheap
+    /// and the wheels' stay on the depth limit (or the reverse).
     Controlled {
-        wheel_error_mm: f64,
-        rail_error_mm: f64,
+        #[serde(default)]
+        wheel_error_mm: Option<f64>,
+        #[serde(default)]
+        rail_error_mm: Option<f64>,
         wheel_depth_mm: f64,
         rail_depth_mm: f64,
         max_wheel_km: f64,
@@ -165,10 +170,11 @@ impl StepStrategy {
                 max_wheel_km,
                 max_rail_axle_passages,
             } => {
-                let mut v = vec![
-                    ("wheel_error_mm", wheel_error_mm, MIN_STEP_ERROR_MM),
-                    ("rail_error_mm", rail_error_mm, MIN_STEP_ERROR_MM),
-                ];
+                let tolerances = [("wheel_error_mm", wheel_error_mm), ("rail_error_mm", rail_error_mm)];
+                let mut v: Vec<(&'static str, f64, f64)> = tolerances
+                    .into_iter()
+                    .filter_map(|(key, value)| value.map(|v| (key, v, MIN_STEP_ERROR_MM)))
+                    .collect();
                 v.extend(depth_limits(
                     wheel_depth_mm,
                     rail_depth_mm,
@@ -236,7 +242,7 @@ impl StepStrategy {
     /// for the other strategies.
     pub fn wheel_error_m(&self) -> Option<f64> {
         match *self {
-            StepStrategy::Controlled { wheel_error_mm, .. } => Some(wheel_error_mm * 1e-3),
+            StepStrategy::Controlled { wheel_error_mm, .. } => wheel_error_mm.map(|e| e * 1e-3),
             _ => None,
         }
     }
@@ -244,7 +250,7 @@ impl StepStrategy {
     /// The tolerance on a controlled rail step's error estimate (m), `None` otherwise.
     pub fn rail_error_m(&self) -> Option<f64> {
         match *self {
-            StepStrategy::Controlled { rail_error_mm, .. } => Some(rail_error_mm * 1e-3),
+            StepStrategy::Controlled { rail_error_mm, .. } => rail_error_mm.map(|e| e * 1e-3),
             _ => None,
         }
     }

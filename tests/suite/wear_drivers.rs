@@ -351,8 +351,8 @@ fn self_limiting_run(step: StepStrategy) -> (f64, usize) {
 
 fn controlled(wheel_error_mm: f64) -> StepStrategy {
     StepStrategy::Controlled {
-        wheel_error_mm,
-        rail_error_mm: wheel_error_mm,
+        wheel_error_mm: Some(wheel_error_mm),
+        rail_error_mm: Some(wheel_error_mm),
         wheel_depth_mm: 1.0,
         rail_depth_mm: 1.0,
         max_wheel_km: 3000.0,
@@ -413,6 +413,75 @@ fn controlled_steps_converge_to_the_closed_form_at_first_order_in_the_tolerance(
         fine * 1e6,
         euler * 1e6
     );
+}
+
+#[test]
+fn a_controlled_strategy_without_a_wheel_tolerance_steps_the_wheel_by_euler() {
+    // Each tolerance is optional: the side left without one takes the adaptive Euler steps
+    // of its depth limit. Reference: the adaptive strategy with the same limits (the same
+    // Euler steps, so the same radius loss to the bit), and the closed form, from which an
+    // Euler run of 0.1 mm steps (about ten of them) is at least 5 µm away (first order),
+    // while the controlled wheel reaches it within 3 µm (its own test above).
+    let limits = |wheel_error_mm: Option<f64>| StepStrategy::Controlled {
+        wheel_error_mm,
+        rail_error_mm: Some(0.001),
+        wheel_depth_mm: 0.1,
+        rail_depth_mm: 1.0,
+        max_wheel_km: 3000.0,
+        max_rail_axle_passages: 1e6,
+    };
+    let adaptive = StepStrategy::Adaptive {
+        wheel_depth_mm: 0.1,
+        rail_depth_mm: 1.0,
+        max_wheel_km: 3000.0,
+        max_rail_axle_passages: 1e6,
+    };
+    assert_eq!(limits(None).wheel_error_m(), None);
+    assert_eq!(limits(None).rail_error_m(), Some(1e-6));
+    let exact = BAND_SCALE_M * (1.0 + BAND_RATE * 3000e3 / BAND_SCALE_M).ln();
+    let (euler, n_euler) = self_limiting_run(adaptive);
+    let (rail_only, n_rail_only) = self_limiting_run(limits(None));
+    assert_eq!(
+        (rail_only, n_rail_only),
+        (euler, n_euler),
+        "the wheel without a tolerance takes the adaptive steps"
+    );
+    assert!(
+        (euler - exact).abs() > 5e-6,
+        "Euler error {} µm",
+        (euler - exact).abs() * 1e6
+    );
+    let (controlled, _) = self_limiting_run(limits(Some(0.001)));
+    assert!(
+        (controlled - exact).abs() < 3e-6,
+        "controlled error {} µm",
+        (controlled - exact).abs() * 1e6
+    );
+    // The file form: either tolerance may be left out; one that is given keeps its minimum.
+    let parse = |text: &str| -> Result<StepStrategy, String> {
+        #[derive(serde::Deserialize)]
+        struct File {
+            step: StepStrategy,
+        }
+        toml::from_str::<File>(text)
+            .map(|f| f.step)
+            .map_err(|e| e.to_string())
+    };
+    let rail_only = parse(
+        "step = { strategy = \"controlled\", rail_error_mm = 0.02, wheel_depth_mm = 0.3, \
+         rail_depth_mm = 0.3, max_wheel_km = 2000.0, max_rail_axle_passages = 2e5 }",
+    )
+    .unwrap();
+    assert_eq!(rail_only.wheel_error_m(), None);
+    assert!((rail_only.rail_error_m().unwrap() - 2e-5).abs() < 1e-18);
+    rail_only.validate().unwrap();
+    let tiny = parse(
+        "step = { strategy = \"controlled\", wheel_error_mm = 1e-300, wheel_depth_mm = 0.3, \
+         rail_depth_mm = 0.3, max_wheel_km = 2000.0, max_rail_axle_passages = 2e5 }",
+    )
+    .unwrap();
+    let refused = tiny.validate().unwrap_err().to_string();
+    assert!(refused.contains("wheel_error_mm"), "{refused}");
 }
 
 #[test]
