@@ -170,7 +170,10 @@ impl StepStrategy {
                 max_wheel_km,
                 max_rail_axle_passages,
             } => {
-                let tolerances = [("wheel_error_mm", wheel_error_mm), ("rail_error_mm", rail_error_mm)];
+                let tolerances = [
+                    ("wheel_error_mm", wheel_error_mm),
+                    ("rail_error_mm", rail_error_mm),
+                ];
                 let mut v: Vec<(&'static str, f64, f64)> = tolerances
                     .into_iter()
                     .filter_map(|(key, value)| value.map(|v| (key, v, MIN_STEP_ERROR_MM)))
