@@ -17,6 +17,13 @@
 //!   step halves wherever either limits it); constant steps halve both sizes.
 //! * The worst position and the most worn rail are those of the coarse run; the same class
 //!   and rail are read in the fine run.
+//! * **Network means.** One rail's figure is sensitive to its solver path (the whole
+//!   default network mirrored, an exact symmetry of the model, moved the most worn rail's
+//!   median side wear by a third and the mean over its 70 rails by 0.06 mm: a round-off
+//!   difference flips a solve's branch, README "Planner cost"). So the check also compares
+//!   the mean, over the rails worn to at least [`WORN_RAIL_SHARE`] of the most worn one's
+//!   side wear (the coarse run's), of their median side wear and median worn area: a
+//!   systematic step error moves it, a single rail's branch flip moves it little.
 //!
 //! Units: m and m² inside, as everywhere.
 
@@ -87,11 +94,17 @@ impl MeasurePair {
     }
 }
 
+/// Rails counted in the network means: median side wear at the horizon at least this share
+/// of the most worn rail's (coarse run). A tenth keeps every rail of a curve the traffic
+/// flanges on and leaves out straights and wide curves, whose side wear of a few µm has
+/// no step error worth reading but a relative change as large as any.
+pub const WORN_RAIL_SHARE: f64 = 0.1;
+
 /// The coarse/fine comparison of a forecast.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StepCheck {
     /// Sd (m) of the worst wheel position, median side wear (m) and median worn area (m²)
-    /// of the most worn rail.
+    /// of the most worn rail, and the means of both over the worn rails.
     pub measures: Vec<MeasurePair>,
 }
 
@@ -103,6 +116,7 @@ impl StepCheck {
             measures.push(pair);
         }
         measures.extend(most_worn_rail_pairs(coarse, fine));
+        measures.extend(worn_rails_mean_pairs(coarse, fine));
         StepCheck { measures }
     }
 }
@@ -147,6 +161,51 @@ fn most_worn_rail_pairs(coarse: &Forecast, fine: &Forecast) -> Vec<MeasurePair> 
                 coarse: m.worn_area.p50,
                 fine: f.worn_area.p50,
                 sample_sd: m.worn_area.sd,
+            },
+        ])
+    };
+    pairs().unwrap_or_default()
+}
+
+/// The means over the worn rails (see the module docs) of the median side wear and the
+/// median worn area at the horizon, with the mean of their sample sds.
+fn worn_rails_mean_pairs(coarse: &Forecast, fine: &Forecast) -> Vec<MeasurePair> {
+    let pairs = || -> Option<Vec<MeasurePair>> {
+        let last = coarse.last_snapshot()?;
+        let ranked = coarse.rails_by_side_wear();
+        let most = coarse.rail_measures.get(*ranked.first()?)?.get(last)?.side.p50;
+        let worn: Vec<_> = ranked
+            .iter()
+            .filter_map(|&r| {
+                let m = coarse.rail_measures.get(r)?.get(last)?;
+                let f = fine.rail_measures.get(r)?.get(last)?;
+                (m.side.p50 >= WORN_RAIL_SHARE * most).then_some((m, f))
+            })
+            .collect();
+        if worn.is_empty() || most <= 0.0 {
+            return None;
+        }
+        let n = worn.len() as f64;
+        let mean = |v: &dyn Fn(usize) -> f64| (0..worn.len()).map(v).sum::<f64>() / n;
+        let what = |measure: &str| {
+            format!(
+                "mean median {measure} of the {} rails worn ≥ {:.0} % of the most",
+                worn.len(),
+                WORN_RAIL_SHARE * 100.0
+            )
+        };
+        Some(vec![
+            MeasurePair {
+                what: what("side wear"),
+                coarse: mean(&|k| worn[k].0.side.p50),
+                fine: mean(&|k| worn[k].1.side.p50),
+                sample_sd: mean(&|k| worn[k].0.side.sd),
+            },
+            MeasurePair {
+                what: what("worn area"),
+                coarse: mean(&|k| worn[k].0.worn_area.p50),
+                fine: mean(&|k| worn[k].1.worn_area.p50),
+                sample_sd: mean(&|k| worn[k].0.worn_area.sd),
             },
         ])
     };

@@ -52,8 +52,34 @@ fn the_step_check_estimate_covers_the_coarse_error_at_the_observed_order() {
         "estimate {:e} m below the coarse run's distance {actual:e} m from the finest",
         a.coarse_error()
     );
-    // The rail measures are reported too (the most worn rail's side wear and worn area).
-    assert_eq!(first.measures.len(), 3);
+    // The rail measures are reported too: the most worn rail's side wear and worn area, and
+    // their means over the rails worn to a tenth of the most worn one's side wear — read
+    // here from the forecasts' own rail table (the rails, the threshold and the mean are
+    // recounted independently of `StepCheck`).
+    assert_eq!(first.measures.len(), 5);
+    let coarse = &runs[0];
+    let last = coarse.last_snapshot().unwrap();
+    let sides: Vec<f64> = coarse
+        .rail_measures
+        .iter()
+        .map(|m| m[last].side.p50)
+        .collect();
+    let most = sides.iter().cloned().fold(0.0, f64::max);
+    let worn: Vec<usize> = (0..sides.len())
+        .filter(|&r| sides[r] >= 0.1 * most)
+        .collect();
+    let mean_side = worn.iter().map(|&r| sides[r]).sum::<f64>() / worn.len() as f64;
+    let network = &first.measures[3];
+    assert!(
+        network
+            .what
+            .starts_with(&format!("mean median side wear of the {} rails", worn.len())),
+        "{}",
+        network.what
+    );
+    assert!((network.coarse - mean_side).abs() <= 1e-12 * most, "{network:?}");
+    assert!(first.measures[4].what.contains("worn area"));
+    assert!(first.measures[4].coarse > 0.0 && first.measures[4].fine > 0.0);
     // The a-posteriori path estimate of every run (`planner::numerical_error`) sees the
     // smooth truncation part only: on the ring it stays below the coarse/fine estimate
     // (measured: Sd −3.4, +6.6, +1.1 µm at h, h/2, h/4 against 2 |S(h) − S(h/2)| = 156 µm;
