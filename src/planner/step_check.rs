@@ -173,7 +173,12 @@ fn worn_rails_mean_pairs(coarse: &Forecast, fine: &Forecast) -> Vec<MeasurePair>
     let pairs = || -> Option<Vec<MeasurePair>> {
         let last = coarse.last_snapshot()?;
         let ranked = coarse.rails_by_side_wear();
-        let most = coarse.rail_measures.get(*ranked.first()?)?.get(last)?.side.p50;
+        let most = coarse
+            .rail_measures
+            .get(*ranked.first()?)?
+            .get(last)?
+            .side
+            .p50;
         let worn: Vec<_> = ranked
             .iter()
             .filter_map(|&r| {

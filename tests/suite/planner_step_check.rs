@@ -71,13 +71,17 @@ fn the_step_check_estimate_covers_the_coarse_error_at_the_observed_order() {
     let mean_side = worn.iter().map(|&r| sides[r]).sum::<f64>() / worn.len() as f64;
     let network = &first.measures[3];
     assert!(
-        network
-            .what
-            .starts_with(&format!("mean median side wear of the {} rails", worn.len())),
+        network.what.starts_with(&format!(
+            "mean median side wear of the {} rails",
+            worn.len()
+        )),
         "{}",
         network.what
     );
-    assert!((network.coarse - mean_side).abs() <= 1e-12 * most, "{network:?}");
+    assert!(
+        (network.coarse - mean_side).abs() <= 1e-12 * most,
+        "{network:?}"
+    );
     assert!(first.measures[4].what.contains("worn area"));
     assert!(first.measures[4].coarse > 0.0 && first.measures[4].fine > 0.0);
     // The a-posteriori path estimate of every run (`planner::numerical_error`) sees the
