@@ -579,7 +579,16 @@ fn numerical_error_section(s: &mut String, f: &Forecast, check: Option<&StepChec
 
 /// The a-posteriori estimate of every run ([`crate::planner::numerical_error`]).
 fn path_error_table(s: &mut String, f: &Forecast) {
-    let controlled = f.layout.facts.step.starts_with("Controlled");
+    // The facts keep the strategy in its debug form; a controlled strategy's tolerances are
+    // each optional (`None`: that side takes Euler steps).
+    let step = &f.layout.facts.step;
+    let given = |key: &str| step.starts_with("Controlled") && !step.contains(key);
+    let controlled = match (given("wheel_error_mm: None"), given("rail_error_mm: None")) {
+        (true, true) => Some("The steps here are"),
+        (true, false) => Some("The wheel steps here are (the rail steps are Euler steps)"),
+        (false, true) => Some("The rail steps here are (the wheel steps are Euler steps)"),
+        (false, false) => None,
+    };
     let _ = writeln!(
         s,
         "Estimated from each reference trajectory's own path (every run): the truncation \
@@ -592,13 +601,10 @@ fn path_error_table(s: &mut String, f: &Forecast) {
          (which equilibrium branch a solve finds at a contact jump, when a contact table is \
          rebuilt); on the reproduction ring it is 3–7 µm of Sd where halving the step moves \
          Sd by 18–78 µm. The coarse/fine pair of `--step-check` sees both.{}\n",
-        if controlled {
-            " The steps here are controlled midpoint steps, one order more accurate than the \
-             Euler steps of the same sizes this estimates: for them it overstates the smooth \
-             part."
-        } else {
-            ""
-        }
+        controlled.map_or(String::new(), |which| format!(
+            " {which} controlled midpoint steps, one order more accurate than the Euler \
+             steps of the same sizes this estimates: for them it overstates the smooth part."
+        ))
     );
     let _ = writeln!(
         s,
