@@ -60,6 +60,7 @@ pub fn scaled(step: &StepStrategy, factor: f64) -> StepStrategy {
         StepStrategy::Controlled {
             wheel_error_mm,
             rail_error_mm,
+            estimate,
             wheel_depth_mm,
             rail_depth_mm,
             max_wheel_km,
@@ -67,6 +68,7 @@ pub fn scaled(step: &StepStrategy, factor: f64) -> StepStrategy {
         } => StepStrategy::Controlled {
             wheel_error_mm: wheel_error_mm.map(|e| factor * e),
             rail_error_mm: rail_error_mm.map(|e| factor * e),
+            estimate,
             wheel_depth_mm: factor * wheel_depth_mm,
             rail_depth_mm: factor * rail_depth_mm,
             max_wheel_km: factor * max_wheel_km,

@@ -33,9 +33,11 @@
 //!   its time; with controlled steps also every try (its estimate, the Sd/Sh/qR gaps, the
 //!   cells whose wear changed by a quarter), and with `RAILWEAR_TRACE_PATH` each cell's wear
 //!   along the try's Euler path (six more evaluations per try: a diagnostic).
-//! * **Controlled steps** (`StepStrategy::Controlled`): midpoint steps sized from their
-//!   error estimate ([`crate::wear::step_control`]); every state they evaluate gets contact
-//!   tables of its own profiles.
+//! * **Controlled steps** (`StepStrategy::Controlled`): steps sized from their error
+//!   estimate ([`crate::wear::step_control`]), midpoint steps or trapezoid-checked Euler
+//!   steps ([`StepEstimate`]); every state they evaluate gets contact tables of its own
+//!   profiles. A trapezoid step's end-state loads are kept as the next step's start loads
+//!   (first same as last), so an accepted step evaluates one state, as an Euler step does.
 
 use crate::contact::ProfileId;
 use crate::planner::load_core::LoadCore;
@@ -54,7 +56,7 @@ use crate::vehicle::curving::WarmStart;
 use crate::vehicle::setup::Rails;
 use crate::wear::step_control::{decide, measure_gap_m, StepDecision};
 use crate::wear::update::{sizing_load, update_profile, Smoothing, UpdateScratch};
-use crate::wear::{StepStrategy, WearLoad};
+use crate::wear::{StepEstimate, StepStrategy, WearLoad};
 
 /// Maintenance measures of a wheel state, m.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -489,9 +491,25 @@ struct SolveMemory {
     pressure_log: Vec<PressureDiagnostics>,
     scratch: UpdateScratch,
     stepping: Stepping,
+    /// An accepted trapezoid step's end-state loads with their pressure diagnostics: the
+    /// next step's start loads.
+    end_loads: Option<(Vec<WearLoad>, PressureDiagnostics)>,
 }
 
 impl SolveMemory {
+    /// The start loads handed on by an accepted trapezoid step, with their pressure
+    /// diagnostics made the last evaluation's.
+    fn take_end_loads(&mut self) -> Option<Vec<WearLoad>> {
+        let (loads, pressure) = self.end_loads.take()?;
+        self.last_pressure = pressure;
+        Some(loads)
+    }
+
+    /// Keeps `loads`, just evaluated on an accepted step's end state, for the next step.
+    fn keep_end_loads(&mut self, loads: Vec<WearLoad>) {
+        self.end_loads = Some((loads, self.last_pressure));
+    }
+
     /// A memory with a slot for each of `cells` cells (more are added as they appear).
     fn with_cells(cells: usize) -> Self {
         SolveMemory {
@@ -689,6 +707,18 @@ fn approach(
 
 /// The mean of a vehicle's wheel loads, for every wheel (`wheel_positions = "vehicle_mean"`;
 /// the wheels share one profile, so their loads lie on the same nodes).
+/// ½(a + b) load by load: the trapezoidal rule's load over a step from start loads `a` and
+/// end loads `b` (on corresponding nodes).
+fn trapezoid_loads(a: &[WearLoad], b: &[WearLoad]) -> Result<Vec<WearLoad>, String> {
+    a.iter()
+        .zip(b)
+        .map(|(a, b)| {
+            WearLoad::weighted_average(&[(a, 0.5), (b, 0.5)])
+                .ok_or_else(|| "trapezoid loads: no weight".to_string())
+        })
+        .collect()
+}
+
 fn vehicle_mean(loads: &[WearLoad]) -> Result<Vec<WearLoad>, String> {
     let weighted: Vec<(&WearLoad, f64)> = loads.iter().map(|l| (l, 1.0)).collect();
     let mean = WearLoad::weighted_average(&weighted)
@@ -835,7 +865,10 @@ impl<'a> WheelTrajectory<'a> {
         if self.settings.step.wheel_error_m().is_some() {
             self.use_geometry(&start);
         }
-        let loads = self.loads_at(&start)?;
+        let loads = match self.memory.take_end_loads() {
+            Some(loads) => loads,
+            None => self.loads_at(&start)?,
+        };
         self.memory.pressure_log.push(self.memory.last_pressure);
         if loads.iter().all(|l| l.max_depth() <= 0.0) {
             // No wear anywhere: the state stays as it is for any distance.
@@ -854,7 +887,16 @@ impl<'a> WheelTrajectory<'a> {
                 self.memory.stepping.taken(0.0, false);
                 (step_m, profiles, sizing)
             }
-            Some(tolerance_m) => self.controlled_step(&start, &loads, cap_m, tolerance_m)?,
+            Some(tolerance_m) => match self.settings.step.estimate() {
+                StepEstimate::Midpoint => {
+                    self.controlled_step(&start, &loads, cap_m, tolerance_m)?
+                }
+                StepEstimate::Trapezoid => {
+                    let (step_m, profiles) =
+                        self.trapezoid_step(&start, &loads, cap_m, tolerance_m)?;
+                    (step_m, profiles, sizing)
+                }
+            },
         };
         let last = self.steps.last().expect("never empty");
         let mut next = WheelStep {
@@ -968,6 +1010,50 @@ impl<'a> WheelTrajectory<'a> {
                 None => {
                     let sizing = sizing_loads(&mid_loads, start, &self.settings)?;
                     return Ok((taken_m, next, sizing));
+                }
+            }
+        }
+    }
+
+    /// A trapezoid-checked Euler step from `start` with its loads (`estimate = "trapezoid"`,
+    /// [`StepEstimate::Trapezoid`]): the step taken and the new profiles. The end state is
+    /// evaluated on tables of its own profiles; on acceptance its loads are kept as the next
+    /// step's start loads.
+    fn trapezoid_step(
+        &mut self,
+        start: &[Profile],
+        loads: &[WearLoad],
+        cap_m: f64,
+        tolerance_m: f64,
+    ) -> Result<(f64, Vec<Profile>), String> {
+        let mut step_m = self.memory.stepping.first_try(cap_m);
+        let mut rejections = 0;
+        loop {
+            let (taken_m, euler) = self.update_wheels(start, loads, step_m)?;
+            self.use_geometry(&euler);
+            let end_loads = self.loads_at(&euler)?;
+            let mean = trapezoid_loads(loads, &end_loads)?;
+            let (_, trapezoid) = self.update_wheels(start, &mean, taken_m)?;
+            let error_m = state_error_m(start, &euler, &trapezoid)?;
+            if self.tracing.steps {
+                trace_controlled_try(
+                    &*self.observer,
+                    taken_m / 1e3,
+                    error_m,
+                    start,
+                    &euler,
+                    &trapezoid,
+                );
+            }
+            match self
+                .memory
+                .stepping
+                .judge(taken_m, error_m, tolerance_m, &mut rejections)
+            {
+                Some(shorter) => step_m = shorter,
+                None => {
+                    self.memory.keep_end_loads(end_loads);
+                    return Ok((taken_m, euler));
                 }
             }
         }
@@ -1292,6 +1378,13 @@ impl TrajectoryKind for RailKind<'_> {
     }
 }
 
+/// Loads of a rail pair as the pair they are.
+fn two_rails(loads: Vec<WearLoad>) -> Result<[WearLoad; 2], String> {
+    loads
+        .try_into()
+        .map_err(|_| "rail loads of other than two rails".to_string())
+}
+
 fn rail_state(profile: &Profile, initial: &Profile) -> Result<RailState, String> {
     let w = rail_wear(profile, initial).map_err(|e| e.to_string())?;
     Ok(RailState {
@@ -1419,7 +1512,10 @@ impl<'a> RailTrajectory<'a> {
 
     fn advance(&mut self) -> Result<(), String> {
         let start = self.steps.last().expect("never empty").profiles.clone();
-        let loads = self.loads_at(&start)?;
+        let loads = match self.memory.take_end_loads() {
+            Some(loads) => Some(two_rails(loads)?),
+            None => self.loads_at(&start)?,
+        };
         self.memory.pressure_log.push(self.memory.last_pressure);
         let Some(loads) = loads.filter(|l| l.iter().any(|r| r.max_depth() > 0.0)) else {
             // No traffic or no wear: the rails stay as they are.
@@ -1442,7 +1538,12 @@ impl<'a> RailTrajectory<'a> {
                 self.memory.stepping.taken(0.0, false);
                 taken
             }
-            Some(tolerance_m) => self.controlled_step(&start, &loads, cap, tolerance_m)?,
+            Some(tolerance_m) => match self.settings.step.estimate() {
+                StepEstimate::Midpoint => self.controlled_step(&start, &loads, cap, tolerance_m)?,
+                StepEstimate::Trapezoid => {
+                    self.trapezoid_step(&start, &loads, cap, tolerance_m)?
+                }
+            },
         };
         let last = self.steps.last().expect("never empty");
         let profiles: [Profile; 2] = profiles
@@ -1533,6 +1634,46 @@ impl<'a> RailTrajectory<'a> {
             {
                 Some(shorter) => step = shorter,
                 None => return Ok((taken, next)),
+            }
+        }
+    }
+
+    /// A trapezoid-checked Euler step of the rails (see [`WheelTrajectory`]'s): the step
+    /// taken and the new rails, whose loads (on tables of their own) are kept as the next
+    /// step's start loads.
+    fn trapezoid_step(
+        &mut self,
+        start: &[Profile; 2],
+        loads: &[WearLoad; 2],
+        cap: f64,
+        tolerance_m: f64,
+    ) -> Result<(f64, Vec<Profile>), String> {
+        let mut step = self.memory.stepping.first_try(cap);
+        let mut rejections = 0;
+        loop {
+            let (taken, euler) = self.update_rails(start, loads, step)?;
+            let end: [Profile; 2] = euler
+                .clone()
+                .try_into()
+                .map_err(|_| "a rail update returned other than two rails".to_string())?;
+            self.clear_tables();
+            let end_loads = self
+                .loads_at(&end)?
+                .ok_or_else(|| "the rails lost their traffic inside a step".to_string())?;
+            let mean = trapezoid_loads(loads, &end_loads)?;
+            let mean = two_rails(mean)?;
+            let (_, trapezoid) = self.update_rails(start, &mean, taken)?;
+            let error_m = state_error_m(start, &euler, &trapezoid)?;
+            match self
+                .memory
+                .stepping
+                .judge(taken, error_m, tolerance_m, &mut rejections)
+            {
+                Some(shorter) => step = shorter,
+                None => {
+                    self.memory.keep_end_loads(end_loads.to_vec());
+                    return Ok((taken, euler));
+                }
             }
         }
     }

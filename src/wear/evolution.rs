@@ -16,7 +16,7 @@
 use std::borrow::Cow;
 
 use super::load::WearLoad;
-use super::step::{StepDepth, StepStrategy};
+use super::step::{StepDepth, StepEstimate, StepStrategy};
 use super::step_control::{decide, measure_gap_m, StepDecision};
 use super::update::{sizing_load, update_profile, Smoothing, UpdateScratch};
 use crate::profile::{GeometryError, Profile};
@@ -162,7 +162,8 @@ pub fn evolve_wheel(
 }
 
 /// [`evolve_wheel`], also returning the rail load each wheel state produced on the way (one
-/// per snapshot but the last), so the combined driver need not compute them again.
+/// per snapshot, or one per snapshot but the last where the steps never load the final
+/// state), so the combined driver need not compute them again.
 fn evolve_wheel_with_rail_loads(
     provider: &mut dyn WearLoadProvider,
     wheel: &Profile,
@@ -181,18 +182,42 @@ fn evolve_wheel_with_rail_loads(
             size: StepStrategy::wheel_step_m,
             tolerance_m: settings.step.wheel_error_m(),
         },
-        |current, kept| {
+        |current, role| {
             let loads = provider.loads(current, rail)?;
             check_load(&loads.wheel, current)?;
             check_load(&loads.rail, rail)?;
-            // A controlled step's midpoint state is not a state of the trajectory.
-            if kept {
-                rail_loads.push(loads.rail);
-            }
+            role.record(&mut rail_loads, loads.rail);
             Ok(loads.wheel)
         },
     )?;
     Ok((snapshots, rail_loads))
+}
+
+/// What the state a driver's `load_of` is asked to load is to the trajectory, so that what
+/// the driver records per state (a rail load, a wheel trajectory) stays one per state.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum LoadRole {
+    /// A state the trajectory keeps: the start, or with the trapezoid estimate a step's end
+    /// state (kept unless the step is retried).
+    State,
+    /// A controlled midpoint step's midpoint: not a state of the trajectory.
+    Midpoint,
+    /// A retried trapezoid step's end state: it replaces the end state loaded before it.
+    Replaces,
+}
+
+impl LoadRole {
+    /// Records `item` for this state in `list`, one entry per kept state.
+    fn record<T>(self, list: &mut Vec<T>, item: T) {
+        match self {
+            LoadRole::State => list.push(item),
+            LoadRole::Midpoint => {}
+            LoadRole::Replaces => {
+                list.pop();
+                list.push(item);
+            }
+        }
+    }
 }
 
 /// How a driver's steps are sized: the strategy's step for a load (at most what remains),
@@ -205,16 +230,17 @@ struct StepSizing {
 
 /// The stepping loop all drivers share: from `initial`, repeatedly take the load of the
 /// current profile, size the step with `sizing` (at most what remains of `total`), scale and
-/// update, until `total` is reached. With a tolerance the step is a controlled midpoint step
-/// ([`super::step_control`]); `load_of` is told whether the state it loads is one the
-/// trajectory keeps (`true`) or a step's midpoint (`false`).
+/// update, until `total` is reached. With a tolerance the step is a controlled step
+/// ([`super::step_control`]; midpoint or trapezoid estimate); `load_of` is told what the state
+/// it loads is to the trajectory ([`LoadRole`]). A trapezoid step's end-state load is the next
+/// step's start load and is not asked for again.
 fn step_until(
     initial: &Profile,
     total: f64,
     nodes: usize,
     settings: &EvolutionSettings,
     sizing: StepSizing,
-    mut load_of: impl FnMut(&Profile, bool) -> Result<WearLoad, EvolutionError>,
+    mut load_of: impl FnMut(&Profile, LoadRole) -> Result<WearLoad, EvolutionError>,
 ) -> Result<Vec<Snapshot>, EvolutionError> {
     let mut out = vec![Snapshot {
         step: 0,
@@ -225,6 +251,7 @@ fn step_until(
     let mut scratch = UpdateScratch::default();
     let mut done = 0.0;
     let mut proposed: Option<f64> = None;
+    let mut end_load: Option<WearLoad> = None;
     while done < total * (1.0 - 1e-12) {
         let step = out.len();
         if step > settings.max_steps {
@@ -243,7 +270,10 @@ fn step_until(
         } else {
             Cow::Borrowed(last)
         };
-        let load = load_of(&current, true)?;
+        let load = match end_load.take() {
+            Some(load) => load,
+            None => load_of(&current, LoadRole::State)?,
+        };
         if load.max_depth() <= 0.0 && !matches!(settings.step, StepStrategy::Constant { .. }) {
             return Err(EvolutionError::NoWear);
         }
@@ -265,15 +295,23 @@ fn step_until(
             )?,
             Some(tolerance_m) => {
                 let first = proposed.map_or(cap, |p: f64| p.min(cap));
-                let midpoint = Midpoint {
+                let controlled = ControlledStep {
                     start: &current,
                     load: &load,
                     nodes,
                     settings,
                     step,
                 };
-                let taken = midpoint.controlled(first, tolerance_m, &mut load_of, &mut scratch)?;
+                let taken = match settings.step.estimate() {
+                    StepEstimate::Midpoint => {
+                        controlled.midpoint(first, tolerance_m, &mut load_of, &mut scratch)?
+                    }
+                    StepEstimate::Trapezoid => {
+                        controlled.trapezoid(first, tolerance_m, &mut load_of, &mut scratch)?
+                    }
+                };
                 proposed = Some(taken.next_step);
+                end_load = taken.end_load;
                 Snapshot {
                     step,
                     amount: done + taken.amount,
@@ -288,17 +326,19 @@ fn step_until(
     Ok(out)
 }
 
-/// A controlled step taken: its size, the midpoint load applied over it, the profile it
-/// gave, and the size proposed for the next step.
+/// A controlled step taken: its size, the load applied over it (the midpoint's, or the
+/// start's for a trapezoid step), the profile it gave, the size proposed for the next step,
+/// and, for a trapezoid step, the load of the end state (the next step's start load).
 struct TakenStep {
     amount: f64,
     load: WearLoad,
     profile: Profile,
     next_step: f64,
+    end_load: Option<WearLoad>,
 }
 
 /// One controlled step of a driver from `start` with its `load`.
-struct Midpoint<'a> {
+struct ControlledStep<'a> {
     start: &'a Profile,
     load: &'a WearLoad,
     nodes: usize,
@@ -306,7 +346,7 @@ struct Midpoint<'a> {
     step: usize,
 }
 
-impl Midpoint<'_> {
+impl ControlledStep<'_> {
     /// The start profile updated by `load` over `amount`.
     fn update(
         &self,
@@ -327,12 +367,13 @@ impl Midpoint<'_> {
         })
     }
 
-    /// Tries `first`, retried shorter while the estimate is above `tolerance_m`.
-    fn controlled(
+    /// The midpoint step: tries `first`, retried shorter while the estimate is above
+    /// `tolerance_m`.
+    fn midpoint(
         &self,
         first: f64,
         tolerance_m: f64,
-        load_of: &mut impl FnMut(&Profile, bool) -> Result<WearLoad, EvolutionError>,
+        load_of: &mut impl FnMut(&Profile, LoadRole) -> Result<WearLoad, EvolutionError>,
         scratch: &mut UpdateScratch,
     ) -> Result<TakenStep, EvolutionError> {
         let step = self.step;
@@ -340,7 +381,7 @@ impl Midpoint<'_> {
         let mut rejections = 0;
         loop {
             let mid = self.update(self.load, 0.5 * amount, scratch)?;
-            let mid_load = load_of(&mid, false)?;
+            let mid_load = load_of(&mid, LoadRole::Midpoint)?;
             check_load(&mid_load, self.start)?;
             let euler = self.update(self.load, amount, scratch)?;
             let next = self.update(&mid_load, amount, scratch)?;
@@ -357,6 +398,52 @@ impl Midpoint<'_> {
                         load: mid_load,
                         profile: next,
                         next_step,
+                        end_load: None,
+                    });
+                }
+            }
+        }
+    }
+
+    /// The trapezoid-checked Euler step: tries `first`, retried shorter while the estimate
+    /// (the Euler step against ½(L₀ + L₁) over the same step) is above `tolerance_m`. Keeps
+    /// the Euler step and hands its end-state load on.
+    fn trapezoid(
+        &self,
+        first: f64,
+        tolerance_m: f64,
+        load_of: &mut impl FnMut(&Profile, LoadRole) -> Result<WearLoad, EvolutionError>,
+        scratch: &mut UpdateScratch,
+    ) -> Result<TakenStep, EvolutionError> {
+        let step = self.step;
+        let mut amount = first;
+        let mut rejections = 0;
+        loop {
+            let euler = self.update(self.load, amount, scratch)?;
+            let role = if rejections == 0 {
+                LoadRole::State
+            } else {
+                LoadRole::Replaces
+            };
+            let end_load = load_of(&euler, role)?;
+            check_load(&end_load, self.start)?;
+            let mean = WearLoad::weighted_average(&[(self.load, 0.5), (&end_load, 0.5)])
+                .ok_or(EvolutionError::NoWear)?;
+            let trapezoid = self.update(&mean, amount, scratch)?;
+            let error = measure_gap_m(self.start, &euler, &trapezoid)
+                .map_err(|source| EvolutionError::Estimate { step, source })?;
+            match decide(amount, error, tolerance_m, rejections) {
+                StepDecision::Retry { step: shorter } => {
+                    rejections += 1;
+                    amount = shorter;
+                }
+                StepDecision::Accept { next_step, .. } => {
+                    return Ok(TakenStep {
+                        amount,
+                        load: self.load.clone(),
+                        profile: euler,
+                        next_step,
+                        end_load: Some(end_load),
                     });
                 }
             }
@@ -397,7 +484,7 @@ pub fn evolve_rail(
             size: StepStrategy::rail_step_passages,
             tolerance_m: settings.step.rail_error_m(),
         },
-        |current, _| class_weighted_rail_load(provider, wheel_classes, current),
+        |current, _role| class_weighted_rail_load(provider, wheel_classes, current),
     )
 }
 
@@ -449,21 +536,24 @@ pub fn evolve_combined(
             size: StepStrategy::rail_step_passages,
             tolerance_m: settings.step.rail_error_m(),
         },
-        |current, kept| {
+        |current, role| {
             let (trajectory, mut rail_loads) =
                 evolve_wheel_with_rail_loads(provider, wheel, current, wheel_life_m, settings)?;
-            let last = trajectory.last().map_or(wheel, |s| &s.profile);
-            let final_load = provider.loads(last, current)?;
-            check_load(&final_load.rail, current)?;
-            rail_loads.push(final_load.rail);
+            if rail_loads.len() < trajectory.len() {
+                let last = trajectory.last().map_or(wheel, |s| &s.profile);
+                let final_load = provider.loads(last, current)?;
+                check_load(&final_load.rail, current)?;
+                rail_loads.push(final_load.rail);
+            }
             let mean = life_mean_rail_load(&trajectory, &rail_loads);
             // The wheel trajectory of a controlled step's midpoint rail is not kept.
-            if kept {
-                wheels.push(trajectory);
-            }
+            role.record(&mut wheels, trajectory);
             mean
         },
     )?;
+    // A trapezoid step loads its end state too: the final rail's wheel trajectory ran on no
+    // rail step.
+    wheels.truncate(rails.len().saturating_sub(1));
     Ok(CombinedEvolution {
         rail: rails,
         wheel_per_rail_step: wheels,

@@ -27,5 +27,5 @@ pub use evolution::{
 };
 pub use law::{Lubrication, WearLaw};
 pub use load::{LoadBasis, WearGrid, WearLoad};
-pub use step::{StepDepth, StepStrategy};
+pub use step::{StepDepth, StepEstimate, StepStrategy};
 pub use update::Smoothing;

@@ -44,17 +44,45 @@ pub enum StepStrategy {
     /// `adaptive` (and, in the planner, the age of a wheelset's contact table). Each
     /// tolerance is optional: a side without one (wheels or rails) takes the adaptive Euler
     /// steps of its depth limit, so the rails' steps can be controlled where they are cheap
-    /// and the wheels' stay on the depth limit (or the reverse).
+    /// and the wheels' stay on the depth limit (or the reverse). `estimate` chooses the
+    /// second state the Euler step is compared with ([`StepEstimate`]): the midpoint step
+    /// (default) or the trapezoidal rule with the end state's loads, which costs no
+    /// evaluation beyond the Euler step's own when the step is accepted.
     Controlled {
         #[serde(default)]
         wheel_error_mm: Option<f64>,
         #[serde(default)]
         rail_error_mm: Option<f64>,
+        #[serde(default)]
+        estimate: StepEstimate,
         wheel_depth_mm: f64,
         rail_depth_mm: f64,
         max_wheel_km: f64,
         max_rail_axle_passages: f64,
     },
+}
+
+/// How a controlled step estimates its error (closed set, `estimate = "…"` in the file).
+///
+/// Both compare the Euler step U(P₀, h·L₀) with a second-order step from the same start and
+/// read the difference on the maintenance measures: ≈ (h²/2)·dL/dx, the Euler step's local
+/// error to leading order ([`super::step_control`]). They differ in the second load and in
+/// the step they keep:
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StepEstimate {
+    /// The explicit midpoint step: the loads L½ of the state half a step on, applied from
+    /// P₀. Two load evaluations per step (start and midpoint); the midpoint step is kept
+    /// (local extrapolation: one order more accurate than the estimate describes).
+    #[default]
+    Midpoint,
+    /// The trapezoidal rule: the loads L₁ of the Euler step's end state, with ½(L₀ + L₁)
+    /// applied from P₀ (the Heun–Euler pair). L₁ is the next step's start load (first same
+    /// as last), so an accepted step costs one evaluation, as an Euler step does; a
+    /// rejected one costs one more. The Euler step is kept, so the tolerance bounds the
+    /// error of the step taken itself. Where a contact table must be rebuilt for every
+    /// evaluated state (the planner's rails), this halves the cost of `midpoint`.
+    Trapezoid,
 }
 
 /// Safety factor on the step a controlled step's error estimate proposes (the usual 0.9 of
@@ -165,6 +193,7 @@ impl StepStrategy {
             StepStrategy::Controlled {
                 wheel_error_mm,
                 rail_error_mm,
+                estimate: _,
                 wheel_depth_mm,
                 rail_depth_mm,
                 max_wheel_km,
@@ -255,6 +284,15 @@ impl StepStrategy {
         match *self {
             StepStrategy::Controlled { rail_error_mm, .. } => rail_error_mm.map(|e| e * 1e-3),
             _ => None,
+        }
+    }
+
+    /// How a controlled strategy estimates its error; [`StepEstimate::Midpoint`] (unused)
+    /// for the others.
+    pub fn estimate(&self) -> StepEstimate {
+        match *self {
+            StepStrategy::Controlled { estimate, .. } => estimate,
+            _ => StepEstimate::Midpoint,
         }
     }
 

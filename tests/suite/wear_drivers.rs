@@ -12,7 +12,7 @@ use railwear::wear::load::{LoadBasis, WearLoad};
 use railwear::wear::patch::{
     global_strip_wear, global_volume_rate, hertz_lateral_load, strip_volume_rate, GlobalPatch,
 };
-use railwear::wear::step::StepStrategy;
+use railwear::wear::step::{StepEstimate, StepStrategy};
 use railwear::wear::{
     evolve_combined, evolve_rail, evolve_wheel, EvolutionError, EvolutionSettings, PairLoads,
     Smoothing, WearLoadProvider,
@@ -119,12 +119,21 @@ fn zobory_switches_to_the_flange_formula_above_the_flange_angle() {
 
 /// A wear band on `p`: `rate` × a Gaussian of 6 mm width centred at y = −10 mm.
 fn band(p: &Profile, rate: f64, basis: LoadBasis) -> WearLoad {
+    band_at(p, BAND_CENTRE_M, rate, basis)
+}
+
+/// Centre of the test bands (y, m): on S1002's tread, 10 mm to the flange side of the tread
+/// datum, where none of the maintenance measures reads the profile.
+const BAND_CENTRE_M: f64 = -0.010;
+
+/// A Gaussian band of depth rate `rate` centred at `centre_m`, e-fold half-width 6 mm.
+fn band_at(p: &Profile, centre_m: f64, rate: f64, basis: LoadBasis) -> WearLoad {
     WearLoad {
         basis,
         depth: p
             .points()
             .iter()
-            .map(|q| rate * (-((q.x + 0.010) / 0.006).powi(2)).exp())
+            .map(|q| rate * (-((q.x - centre_m) / 0.006).powi(2)).exp())
             .collect(),
         lost: 0.0,
     }
@@ -132,7 +141,12 @@ fn band(p: &Profile, rate: f64, basis: LoadBasis) -> WearLoad {
 
 /// The profile's height at the band centre (y = −10 mm; its outermost crossing), m.
 fn radius_at_band(p: &Profile) -> f64 {
-    let s = p.crossings_at_y(-0.010);
+    radius_at(p, BAND_CENTRE_M)
+}
+
+/// The profile's height at `y_m` (its outermost crossing), m.
+fn radius_at(p: &Profile, y_m: f64) -> f64 {
+    let s = p.crossings_at_y(y_m);
     p.point_at(s[s.len() - 1]).y
 }
 
@@ -309,6 +323,7 @@ fn combined_evolution_weights_each_wheel_state_by_its_share_of_the_wheel_life() 
 struct SelfLimitingBand {
     new_wheel: Profile,
     evaluations: usize,
+    centre_m: f64,
 }
 
 /// r₀ (m per metre run) and w₀ (m) of [`SelfLimitingBand`]: 1 mm per 1000 km new, falling
@@ -319,10 +334,10 @@ const BAND_SCALE_M: f64 = 0.5e-3;
 impl WearLoadProvider for SelfLimitingBand {
     fn loads(&mut self, wheel: &Profile, rail: &Profile) -> Result<PairLoads, EvolutionError> {
         self.evaluations += 1;
-        let worn = radius_at_band(wheel) - radius_at_band(&self.new_wheel);
+        let worn = radius_at(wheel, self.centre_m) - radius_at(&self.new_wheel, self.centre_m);
         let rate = BAND_RATE * (-worn / BAND_SCALE_M).exp();
         Ok(PairLoads {
-            wheel: band(wheel, rate, LoadBasis::PerMetreRun),
+            wheel: band_at(wheel, self.centre_m, rate, LoadBasis::PerMetreRun),
             rail: band(rail, 0.0, LoadBasis::PerAxlePassage),
         })
     }
@@ -330,11 +345,17 @@ impl WearLoadProvider for SelfLimitingBand {
 
 /// The band's radius loss after 3000 km with `step`, and the load evaluations it took.
 fn self_limiting_run(step: StepStrategy) -> (f64, usize) {
+    self_limiting_run_at(step, BAND_CENTRE_M)
+}
+
+/// [`self_limiting_run`] with the band centred at `centre_m`.
+fn self_limiting_run_at(step: StepStrategy, centre_m: f64) -> (f64, usize) {
     let wheel = s1002(DEFAULT_SPACING_M).unwrap();
     let rail = uic60(RailInclination::OneIn40, DEFAULT_SPACING_M).unwrap();
     let mut provider = SelfLimitingBand {
         new_wheel: wheel.clone(),
         evaluations: 0,
+        centre_m,
     };
     let settings = EvolutionSettings {
         step,
@@ -344,7 +365,7 @@ fn self_limiting_run(step: StepStrategy) -> (f64, usize) {
     let out = evolve_wheel(&mut provider, &wheel, &rail, 3000e3, &settings).unwrap();
     let last = &out.last().unwrap().profile;
     (
-        radius_at_band(last) - radius_at_band(&wheel),
+        radius_at(last, centre_m) - radius_at(&wheel, centre_m),
         provider.evaluations,
     )
 }
@@ -353,6 +374,7 @@ fn controlled(wheel_error_mm: f64) -> StepStrategy {
     StepStrategy::Controlled {
         wheel_error_mm: Some(wheel_error_mm),
         rail_error_mm: Some(wheel_error_mm),
+        estimate: StepEstimate::Midpoint,
         wheel_depth_mm: 1.0,
         rail_depth_mm: 1.0,
         max_wheel_km: 3000.0,
@@ -415,6 +437,81 @@ fn controlled_steps_converge_to_the_closed_form_at_first_order_in_the_tolerance(
     );
 }
 
+fn trapezoid(error_mm: f64) -> StepStrategy {
+    StepStrategy::Controlled {
+        wheel_error_mm: Some(error_mm),
+        rail_error_mm: Some(error_mm),
+        estimate: StepEstimate::Trapezoid,
+        wheel_depth_mm: 1.0,
+        rail_depth_mm: 1.0,
+        max_wheel_km: 3000.0,
+        max_rail_axle_passages: 1e6,
+    }
+}
+
+#[test]
+fn trapezoid_checked_steps_converge_to_the_closed_form_at_one_load_per_step() {
+    // Independent reference: the closed form w₀ ln(1 + r₀x/w₀) of the self-limiting band
+    // (0.3 µm floor from the tread slope, see the midpoint test above), here centred at the
+    // tread datum, where the flange height Sh reads the profile: the estimate reads the
+    // measures, and the band must be where one of them sees it. The trapezoid estimate keeps
+    // the Euler step, whose local error it bounds by the tolerance τ; the step grows as τ^½,
+    // so the global error (steps × τ) falls as τ^½: a quarter of the tolerance halves it,
+    // asserted as at least a factor 1.5.
+    let exact = BAND_SCALE_M * (1.0 + BAND_RATE * 3000e3 / BAND_SCALE_M).ln();
+    let run = |step| {
+        let (w, n) = self_limiting_run_at(step, 0.0);
+        ((w - exact).abs(), n)
+    };
+    let (coarse, n_coarse) = run(trapezoid(0.004));
+    let (fine, n_fine) = run(trapezoid(0.001));
+    let (_, n_midpoint) = run(controlled(0.001));
+    eprintln!(
+        "trapezoid error {:.3} µm ({n_coarse} loads) with 4 µm, {:.3} µm ({n_fine} loads) \
+         with 1 µm; midpoint {n_midpoint} loads with 1 µm",
+        coarse * 1e6,
+        fine * 1e6
+    );
+    assert!(
+        fine <= coarse / 1.5 + 0.5e-6,
+        "error {:.2} µm with 4 µm, {:.2} µm with 1 µm",
+        coarse * 1e6,
+        fine * 1e6
+    );
+    // The estimate is the Euler step's local error to leading order, so the global error
+    // of the steps taken stays below τ per load (each accepted step loads one state).
+    assert!(
+        coarse <= 0.004 * MM * n_coarse as f64 + 0.5e-6,
+        "error {:.2} µm over {n_coarse} loads",
+        coarse * 1e6
+    );
+    // First same as last: a midpoint step loads two states, a trapezoid step one, and the
+    // trapezoid takes more steps than the midpoint at one tolerance (its step is not
+    // extrapolated) but fewer than twice as many: fewer loads in all.
+    assert!(
+        n_fine < n_midpoint,
+        "trapezoid {n_fine} loads, midpoint {n_midpoint}"
+    );
+    // Against Euler steps with as many loads (the adaptive strategy): for a rate that falls
+    // with the depth worn, equal depth steps are close to the best placement, and the
+    // estimate's steps reach their accuracy within 25 % at the same cost — what the
+    // trapezoid adds is the error estimate, not a better step.
+    let euler_depth_mm = exact / MM / n_fine as f64;
+    let (euler, _) = run(StepStrategy::Adaptive {
+        wheel_depth_mm: euler_depth_mm,
+        rail_depth_mm: euler_depth_mm,
+        max_wheel_km: 3000.0,
+        max_rail_axle_passages: 1e6,
+    });
+    eprintln!("Euler error {:.3} µm", euler * 1e6);
+    assert!(
+        fine <= euler * 1.25,
+        "trapezoid {:.2} µm, Euler {:.2} µm",
+        fine * 1e6,
+        euler * 1e6
+    );
+}
+
 #[test]
 fn a_controlled_strategy_without_a_wheel_tolerance_steps_the_wheel_by_euler() {
     // Each tolerance is optional: the side left without one takes the adaptive Euler steps
@@ -425,6 +522,7 @@ fn a_controlled_strategy_without_a_wheel_tolerance_steps_the_wheel_by_euler() {
     let limits = |wheel_error_mm: Option<f64>| StepStrategy::Controlled {
         wheel_error_mm,
         rail_error_mm: Some(0.001),
+        estimate: StepEstimate::Midpoint,
         wheel_depth_mm: 0.1,
         rail_depth_mm: 1.0,
         max_wheel_km: 3000.0,
