@@ -104,7 +104,9 @@ impl ReadArgs {
 
 #[derive(Debug, Args)]
 pub struct MeasureArgs {
-    /// Profile file (.csv/.txt/.dat two-column mm, SIMPACK .prw/.prr, MiniProf .whl/.ban).
+    /// Profile file (.csv/.txt/.dat two-column mm, SIMPACK .prw/.prr, MiniProf .whl/.ban;
+    /// MiniProf's legacy ASCII export, whose first line is `#MINIWHEELPROF`,
+    /// `#MINIRAILPROF` or `MINIPROF <version>`, under any of these names).
     pub file: PathBuf,
     #[command(flatten)]
     pub read: ReadArgs,

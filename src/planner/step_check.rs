@@ -14,7 +14,11 @@
 //!   twice the actual error. A measured figure, not a bound: where p < 1 (not the Euler
 //!   error) it would underestimate.
 //! * **Halving.** Adaptive steps halve their depth thresholds and their caps (so that the
-//!   step halves wherever either limits it); constant steps halve both sizes.
+//!   step halves wherever either limits it); constant steps halve both sizes. Controlled
+//!   steps halve their depth limits and caps and their tolerances, except that a
+//!   trapezoid-checked Euler step (`estimate = "trapezoid"`) quarters its tolerance: it
+//!   bounds a local error of order h², so a quarter of it halves the step, and the Euler
+//!   step's global error with it.
 //! * The worst position and the most worn rail are those of the coarse run; the same class
 //!   and rail are read in the fine run.
 //! * **Network means.** One rail's figure is sensitive to its solver path (the whole
@@ -28,7 +32,7 @@
 //! Units: m and m² inside, as everywhere.
 
 use crate::planner::aggregate::Forecast;
-use crate::wear::StepStrategy;
+use crate::wear::{StepEstimate, StepStrategy};
 
 /// The step strategy with every step halved (see the module docs).
 pub fn halved(step: &StepStrategy) -> StepStrategy {
@@ -66,14 +70,26 @@ pub fn scaled(step: &StepStrategy, factor: f64) -> StepStrategy {
             max_wheel_km,
             max_rail_axle_passages,
         } => StepStrategy::Controlled {
-            wheel_error_mm: wheel_error_mm.map(|e| factor * e),
-            rail_error_mm: rail_error_mm.map(|e| factor * e),
+            wheel_error_mm: wheel_error_mm.map(|e| tolerance_factor(estimate, factor) * e),
+            rail_error_mm: rail_error_mm.map(|e| tolerance_factor(estimate, factor) * e),
             estimate,
             wheel_depth_mm: factor * wheel_depth_mm,
             rail_depth_mm: factor * rail_depth_mm,
             max_wheel_km: factor * max_wheel_km,
             max_rail_axle_passages: factor * max_rail_axle_passages,
         },
+    }
+}
+
+/// The factor on a controlled step's tolerance that scales its steps by `factor`: the
+/// midpoint step's global error is of first order in its tolerance, so the tolerance scales
+/// as the error; a trapezoid-checked Euler step's local estimate grows with h², so its
+/// tolerance scales with `factor²` for the step (and its first-order error) to scale with
+/// `factor`.
+fn tolerance_factor(estimate: StepEstimate, factor: f64) -> f64 {
+    match estimate {
+        StepEstimate::Midpoint => factor,
+        StepEstimate::Trapezoid => factor * factor,
     }
 }
 

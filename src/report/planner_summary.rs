@@ -448,7 +448,7 @@ fn cache_section(s: &mut String, f: &Forecast) {
         crate::planner::trajectory::UNWORN_IF_UNSOLVED_RADIUS_M,
         sci(c.worst_residual),
     );
-    wear_steps_section(s, &c.wear_steps);
+    wear_steps_section(s, &c.wear_steps, &f.layout.facts.step);
     seizure_section(s, &c.seizure);
 }
 
@@ -503,7 +503,7 @@ fn seizure_section(s: &mut String, w: &crate::planner::record::SeizureWatch) {
 }
 
 /// Issue 15: what the wear steps of the reference trajectories did.
-fn wear_steps_section(s: &mut String, w: &crate::planner::record::StepCounts) {
+fn wear_steps_section(s: &mut String, w: &crate::planner::record::StepCounts, step: &str) {
     let _ = writeln!(s, "## Wear steps\n");
     if w.rejected == 0 && w.largest_error_m == 0.0 {
         let _ = writeln!(
@@ -517,16 +517,26 @@ fn wear_steps_section(s: &mut String, w: &crate::planner::record::StepCounts) {
     }
     let _ = writeln!(
         s,
-        "{} controlled wear steps taken over the reference trajectories (midpoint steps, \
-         each sized so that its estimate of the Euler step's local error on the measures \
-         meets the tolerance); {} tries were rejected and retried shorter; {} steps were \
+        "{} controlled wear steps taken over the reference trajectories ({}, each sized so \
+         that its estimate of the Euler step's local error on the measures meets the \
+         tolerance); {} tries were rejected and retried shorter; {} steps were \
          taken after the last retry with the estimate still above the tolerance (a contact \
          jump inside the step); largest estimate of a step taken {} mm.\n",
         w.accepted,
+        controlled_steps_are(step),
         w.rejected,
         w.over_tolerance,
         num(w.largest_error_m / MM, 4),
     );
+}
+
+/// What a controlled strategy's steps are, from the facts' debug form of the strategy.
+fn controlled_steps_are(step: &str) -> &'static str {
+    if step.contains("estimate: Trapezoid") {
+        "Euler steps checked against the trapezoidal rule with their end state's loads"
+    } else {
+        "midpoint steps"
+    }
 }
 
 /// Issue 15: the numerical error beside the sample spread — from each trajectory's own
@@ -551,7 +561,8 @@ fn numerical_error_section(s: &mut String, f: &Forecast, check: Option<&StepChec
         "The scenario was run again with every wear step halved (same seed and samples; \
          with step control: the error tolerances and the depth limits halved). An Euler \
          step (adaptive, constant) has an error of first order in the step, a controlled \
-         midpoint step one of first order in its tolerance, so the reported value's \
+         midpoint step one of first order in its tolerance (a trapezoid-checked Euler step's \
+         tolerance is quartered, so that its steps halve), so the reported value's \
          numerical error is estimated as 2 × |coarse − fine|: exact at first order, \
          conservative above it.\n"
     );
@@ -601,10 +612,18 @@ fn path_error_table(s: &mut String, f: &Forecast) {
          (which equilibrium branch a solve finds at a contact jump, when a contact table is \
          rebuilt); on the reproduction ring it is 3–7 µm of Sd where halving the step moves \
          Sd by 18–78 µm. The coarse/fine pair of `--step-check` sees both.{}\n",
-        controlled.map_or(String::new(), |which| format!(
-            " {which} controlled midpoint steps, one order more accurate than the Euler \
-             steps of the same sizes this estimates: for them it overstates the smooth part."
-        ))
+        controlled.map_or(String::new(), |which| if step.contains("estimate: Trapezoid") {
+            format!(
+                " {which} controlled Euler steps (trapezoid estimate): this describes the \
+                 steps taken."
+            )
+        } else {
+            format!(
+                " {which} controlled midpoint steps, one order more accurate than the Euler \
+                 steps of the same sizes this estimates: for them it overstates the smooth \
+                 part."
+            )
+        })
     );
     let _ = writeln!(
         s,

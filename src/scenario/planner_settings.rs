@@ -59,12 +59,15 @@
 //!   several times the depth actually removed — and there `smoothed` bounds what the profile
 //!   changes by per step, with fewer steps.
 //! * **Step strategy**: `adaptive` (Euler steps sized by the depth limit), `constant`, or
-//!   `controlled`: midpoint steps sized so that their estimate of the Euler step's error on
+//!   `controlled`: steps sized so that their estimate of the Euler step's error on
 //!   the maintenance measures meets `wheel_error_mm` / `rail_error_mm` per step (a side
 //!   whose tolerance is left out takes the adaptive Euler steps), the adaptive keys
-//!   bounding the step ([`crate::wear::step_control`]). Controlled steps
-//!   converge (first order in the tolerance) at several times the cost (README, "Planner
-//!   cost").
+//!   bounding the step ([`crate::wear::step_control`]). `estimate = "midpoint"` (default)
+//!   takes midpoint steps (two evaluations per step, first order in the tolerance);
+//!   `estimate = "trapezoid"` takes Euler steps checked against the trapezoidal rule with
+//!   the end state's loads, which are the next step's start loads (one evaluation per
+//!   accepted step, order ½ in the tolerance; [`crate::wear::StepEstimate`]). README,
+//!   "Planner cost".
 //! * **Payload states**: the vehicles carry their type's mean payload (1, default), or the
 //!   wear loads of each cell are the probability-weighted mean over `payload_states` states
 //!   of the type's load-factor distribution — equal-probability bins, each at its

@@ -375,3 +375,129 @@ fn an_orientation_error_names_the_raw_line_despite_dropped_duplicates() {
         other => panic!("expected an orientation error, got {other:?}"),
     }
 }
+
+/// The X and Y columns of a MiniProf `ColumnDef` file's points, as the `x z` lines of a
+/// legacy ASCII export.
+fn legacy_points(miniprof: &str) -> String {
+    let text = std::fs::read_to_string(data(miniprof)).unwrap();
+    text.lines()
+        .filter(|l| {
+            let first = l.split_whitespace().next().unwrap_or("");
+            !l.contains('=') && first.parse::<f64>().is_ok()
+        })
+        .map(|l| {
+            let f: Vec<&str> = l.split_whitespace().collect();
+            format!("{} {}\n", f[0], f[1])
+        })
+        .collect()
+}
+
+fn read_legacy(
+    name: &str,
+    content: &str,
+    kind: Option<ProfileKind>,
+) -> Result<railwear::profile::io::ReadProfile, ProfileFileError> {
+    let path = Path::new(name);
+    let (format, ext_kind) = ProfileFormat::from_path(path).unwrap();
+    read_profile_str(
+        path,
+        content,
+        format,
+        ext_kind,
+        ReadOptions {
+            kind,
+            ..Default::default()
+        },
+    )
+}
+
+#[test]
+fn legacy_miniprof_wheels_read_as_the_same_points_in_the_current_format() {
+    // Independent reference: the same measured points in MiniProf's `ColumnDef` format, read
+    // by the other reader, and the instrument's own measures in that file's header (Sd
+    // 36.4023, Sh 28.3512, qR 5.4454 mm). Both legacy header variants; the legacy file's
+    // `(Sd/Sh/qR)` line holds stale template values (32.5 / 28.0 / 10.8) that must not be
+    // taken for the result, and a header line of two numbers ("1 2", an axle and a side)
+    // must not be taken for a point.
+    let reference = read_profile(&data("worn/whl_left_iter288.whl"), ReadOptions::default())
+        .unwrap()
+        .profile;
+    let points = legacy_points("worn/whl_left_iter288.whl");
+    let headers = [
+        ("car_1634_l3.txt", "#MINIWHEELPROF\nStock: Tram\nCar 1634\n1 2\nWheel L3\n"),
+        (
+            "car_1634_l3.whl",
+            "MINIPROF 4.1 Greenwood\nCar number: 1634\n\"32.50 28.00 10.80 (Sd/Sh/qR)\"\n",
+        ),
+    ];
+    for (name, header) in headers {
+        let content = format!("{header}32.50 28.00 10.80 (Sd/Sh/qR)\n\n{points}");
+        let read = read_legacy(name, &content, None).unwrap();
+        assert_eq!(read.format, ProfileFormat::MiniProfLegacy, "{name}");
+        assert_eq!(read.profile.kind(), ProfileKind::Wheel, "{name}");
+        assert_eq!(read.profile.len(), reference.len(), "{name}");
+        for (a, b) in read.profile.points().iter().zip(reference.points()) {
+            assert!((a - b).norm() < 1e-12, "{name}");
+        }
+        let m = wheel_measures(&read.profile).unwrap();
+        assert!((m.flange_thickness / MM - 36.4023).abs() < 0.1, "{name}");
+        assert!((m.qr / MM - 5.4454).abs() < 0.1, "{name}");
+        assert!(
+            read.report
+                .notes
+                .iter()
+                .any(|n| n.contains("(Sd/Sh/qR)") && n.contains("not used")),
+            "{name}: {:?}",
+            read.report.notes
+        );
+    }
+}
+
+#[test]
+fn legacy_miniprof_rails_read_as_the_same_points_in_the_current_format() {
+    // The rail of the same wear calculation, `#MINIRAILPROF`: rail axes (x to the gauge side,
+    // z up) as MiniProf's own `.ban` files, so the two readers agree point for point.
+    let reference = read_profile(&data("worn/rail_left_iter288.ban"), ReadOptions::default())
+        .unwrap()
+        .profile;
+    let content = format!(
+        "#MINIRAILPROF\nLine 4, km 12.300, high rail\n\n{}",
+        legacy_points("worn/rail_left_iter288.ban")
+    );
+    let read = read_legacy("high_rail.dat", &content, None).unwrap();
+    assert_eq!(read.profile.kind(), ProfileKind::Rail);
+    assert_eq!(read.profile.len(), reference.len());
+    for (a, b) in read.profile.points().iter().zip(reference.points()) {
+        assert!((a - b).norm() < 1e-12);
+    }
+    // The file says rail: asked for a wheel, it is refused with the signature's line.
+    let e = read_legacy("high_rail.dat", &content, Some(ProfileKind::Wheel)).unwrap_err();
+    let (line, message) = syntax_line(e);
+    assert_eq!(line, 1);
+    assert!(message.contains("declares a rail"), "{message}");
+}
+
+#[test]
+fn legacy_miniprof_errors_name_the_line() {
+    let points = legacy_points("worn/whl_left_iter288.whl");
+    // A garbled line among the points: named, not a silent cut of the points before it.
+    let mut lines: Vec<&str> = points.lines().collect();
+    lines.insert(100, "12.5 x7");
+    let content = format!("#MINIWHEELPROF\nCar 1634\n\n{}\n", lines.join("\n"));
+    let (line, message) = syntax_line(read_legacy("w.whl", &content, None).unwrap_err());
+    assert_eq!(line, 4 + 100, "{message}");
+    assert!(message.contains("12.5 x7"), "{message}");
+    // A signature and a header but no points.
+    let e = read_legacy("w.whl", "#MINIWHEELPROF\nCar 1634\n", None).unwrap_err();
+    assert!(matches!(e, ProfileFileError::Empty { .. }), "{e}");
+    // Absurd point counts are bounded, not stored.
+    use railwear::profile::io::miniprof_legacy::MAX_PROFILE_POINTS;
+    let many: String = (0..=MAX_PROFILE_POINTS)
+        .map(|i| format!("{} 0\n", i as f64 * 1e-3))
+        .collect();
+    let (line, message) = syntax_line(
+        read_legacy("w.whl", &format!("#MINIWHEELPROF\n{many}"), None).unwrap_err(),
+    );
+    assert_eq!(line, MAX_PROFILE_POINTS + 2, "{message}");
+    assert!(message.contains("not a profile"), "{message}");
+}

@@ -10,10 +10,14 @@
 //! **down** (CONTACT's canonical form) | | MiniProf | `.whl` (wheel), `.ban` (rail) | `Key=Value`
 //! header, blank line, columns per `ColumnDef` (X and Y used). Wheel: X from the flange back
 //! towards the field side, Y towards the flange tip (down). Rail: X towards the gauge side, Y up |
+//! | MiniProf legacy ASCII | any of the above, recognised by its first line (`#MINIWHEELPROF`,
+//! `#MINIRAILPROF`, `MINIPROF <version>`) | free-text header, the instrument's `(Sd/Sh/qR)` line
+//! (noted, never used), then `x z` pairs; axes as MiniProf's ([`miniprof_legacy`]) |
 //!
 //! Every error names the file and the line. The writer emits the internal frame in mm.
 
 mod miniprof;
+pub mod miniprof_legacy;
 mod simpack;
 mod text;
 
@@ -43,6 +47,8 @@ pub enum ProfileFormat {
     Text,
     Simpack,
     MiniProf,
+    /// MiniProf's legacy ASCII export, recognised by its content.
+    MiniProfLegacy,
 }
 
 impl ProfileFormat {
@@ -149,12 +155,34 @@ pub fn read_profile_str(
     ext_kind: Option<ProfileKind>,
     options: ReadOptions,
 ) -> Result<ReadProfile, ProfileFileError> {
+    let legacy = miniprof_legacy::signature(content);
+    let format = if legacy.is_some() {
+        ProfileFormat::MiniProfLegacy
+    } else {
+        format
+    };
     let (raw, axes) = match format {
         ProfileFormat::Text => text::parse(path, content)?,
         ProfileFormat::Simpack => simpack::parse(path, content)?,
         ProfileFormat::MiniProf => {
             let kind = options.kind.or(ext_kind).unwrap_or(ProfileKind::Rail);
             miniprof::parse(path, content, kind)?
+        }
+        ProfileFormat::MiniProfLegacy => {
+            let declared = legacy.flatten();
+            match options.kind.or(declared).or(ext_kind) {
+                Some(kind) => miniprof_legacy::parse(path, content, kind)?,
+                None => {
+                    // `MINIPROF <version>` in a file whose name does not say: the kind
+                    // from the lateral extent, as for a bare text file.
+                    let (raw, axes) = miniprof_legacy::parse(path, content, ProfileKind::Wheel)?;
+                    if extent_mm(&raw, axes) > WHEEL_MIN_EXTENT_MM {
+                        (raw, axes)
+                    } else {
+                        miniprof_legacy::parse(path, content, ProfileKind::Rail)?
+                    }
+                }
+            }
         }
     };
     if raw.points.is_empty() {
@@ -202,13 +230,7 @@ fn resolve_kind(
     if let Some(kind) = requested.or(raw.declared_kind.map(|d| d.0)).or(ext_kind) {
         return Ok(kind);
     }
-    let (lo, hi) = raw
-        .points
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
-            (lo.min(p.0), hi.max(p.0))
-        });
-    let extent_mm = (hi - lo) * axes.to_metres / MM;
+    let extent_mm = extent_mm(raw, axes);
     let kind = if extent_mm > WHEEL_MIN_EXTENT_MM {
         ProfileKind::Wheel
     } else {
@@ -219,6 +241,17 @@ fn resolve_kind(
             override"
     ));
     Ok(kind)
+}
+
+/// Lateral extent of the raw points, mm.
+fn extent_mm(raw: &RawPoints, axes: FileAxes) -> f64 {
+    let (lo, hi) = raw
+        .points
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(p.0), hi.max(p.0))
+        });
+    (hi - lo) * axes.to_metres / MM
 }
 
 fn clean_error(path: &Path, raw: &RawPoints, e: CleanError) -> ProfileFileError {
