@@ -5,6 +5,7 @@
 //! value), 2 internal error (a bug: please report it).
 
 pub mod contact;
+pub mod fleet;
 pub mod network;
 pub mod operation;
 pub mod profile;
@@ -83,6 +84,9 @@ pub enum Command {
     /// The planner's reference wheel profile of each vehicle after given distances (worn
     /// wheel classes for case files from railwear's own wheel evolution on a network).
     WheelStates(wheel_states::WheelStatesArgs),
+    /// Fleets: start a fleet from its wheel measurement campaigns (`fleet import`).
+    #[command(subcommand)]
+    Fleet(fleet::FleetCommand),
     /// Reprofiling-interval study: per preventive interval, wheel life in km, material
     /// turned off, probability of reaching a limit before the interval, workshop load.
     ReprofilingStudy(run::StudyArgs),
@@ -156,5 +160,6 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Merge(args) => run::merge(&args),
         Command::ReprofilingStudy(args) => run::study(&args),
         Command::WheelStates(args) => wheel_states::run(&args),
+        Command::Fleet(command) => fleet::run(&command),
     }
 }

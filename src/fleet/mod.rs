@@ -9,11 +9,13 @@
 //! * [`spec`] — the fleet file format (TOML; documented there);
 //! * [`model`] — [`Fleet`]: validation with errors naming the file and key path, SI values;
 //! * [`payload`] — load-factor distributions;
-//! * [`reprofiling`] — limits, turning and scrap.
+//! * [`reprofiling`] — limits, turning and scrap;
+//! * [`campaign`] — wheel measurement campaigns and the fleet at its latest measurement.
 //!
 //! * [`operation_spec`] — the operation model as the fleet file writes it (`[operation]`),
 //!   which the operation module resolves against the network.
 
+pub mod campaign;
 pub mod error;
 pub mod model;
 pub mod operation_spec;

@@ -1540,9 +1540,7 @@ impl<'a> RailTrajectory<'a> {
             }
             Some(tolerance_m) => match self.settings.step.estimate() {
                 StepEstimate::Midpoint => self.controlled_step(&start, &loads, cap, tolerance_m)?,
-                StepEstimate::Trapezoid => {
-                    self.trapezoid_step(&start, &loads, cap, tolerance_m)?
-                }
+                StepEstimate::Trapezoid => self.trapezoid_step(&start, &loads, cap, tolerance_m)?,
             },
         };
         let last = self.steps.last().expect("never empty");

@@ -612,17 +612,19 @@ fn path_error_table(s: &mut String, f: &Forecast) {
          (which equilibrium branch a solve finds at a contact jump, when a contact table is \
          rebuilt); on the reproduction ring it is 3–7 µm of Sd where halving the step moves \
          Sd by 18–78 µm. The coarse/fine pair of `--step-check` sees both.{}\n",
-        controlled.map_or(String::new(), |which| if step.contains("estimate: Trapezoid") {
-            format!(
-                " {which} controlled Euler steps (trapezoid estimate): this describes the \
+        controlled.map_or(String::new(), |which| {
+            if step.contains("estimate: Trapezoid") {
+                format!(
+                    " {which} controlled Euler steps (trapezoid estimate): this describes the \
                  steps taken."
-            )
-        } else {
-            format!(
-                " {which} controlled midpoint steps, one order more accurate than the Euler \
+                )
+            } else {
+                format!(
+                    " {which} controlled midpoint steps, one order more accurate than the Euler \
                  steps of the same sizes this estimates: for them it overstates the smooth \
                  part."
-            )
+                )
+            }
         })
     );
     let _ = writeln!(

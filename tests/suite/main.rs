@@ -15,6 +15,7 @@ mod contact_hertz;
 mod contact_kik_piotrowski;
 mod contact_no_alloc;
 mod contact_tangential;
+mod fleet_import;
 mod fuzz_readers;
 mod layering;
 mod minuetto_scenario;

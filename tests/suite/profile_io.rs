@@ -424,7 +424,10 @@ fn legacy_miniprof_wheels_read_as_the_same_points_in_the_current_format() {
         .profile;
     let points = legacy_points("worn/whl_left_iter288.whl");
     let headers = [
-        ("car_1634_l3.txt", "#MINIWHEELPROF\nStock: Tram\nCar 1634\n1 2\nWheel L3\n"),
+        (
+            "car_1634_l3.txt",
+            "#MINIWHEELPROF\nStock: Tram\nCar 1634\n1 2\nWheel L3\n",
+        ),
         (
             "car_1634_l3.whl",
             "MINIPROF 4.1 Greenwood\nCar number: 1634\n\"32.50 28.00 10.80 (Sd/Sh/qR)\"\n",
@@ -495,9 +498,8 @@ fn legacy_miniprof_errors_name_the_line() {
     let many: String = (0..=MAX_PROFILE_POINTS)
         .map(|i| format!("{} 0\n", i as f64 * 1e-3))
         .collect();
-    let (line, message) = syntax_line(
-        read_legacy("w.whl", &format!("#MINIWHEELPROF\n{many}"), None).unwrap_err(),
-    );
+    let (line, message) =
+        syntax_line(read_legacy("w.whl", &format!("#MINIWHEELPROF\n{many}"), None).unwrap_err());
     assert_eq!(line, MAX_PROFILE_POINTS + 2, "{message}");
     assert!(message.contains("not a profile"), "{message}");
 }

@@ -106,7 +106,9 @@ pub(super) fn parse(
         ));
     }
     let mut raw = RawPoints {
-        declared_kind: signature(content).flatten().map(|k| (k, first_line(content))),
+        declared_kind: signature(content)
+            .flatten()
+            .map(|k| (k, first_line(content))),
         ..Default::default()
     };
     for (index, line) in lines.iter().enumerate().take(header_end + 1) {
