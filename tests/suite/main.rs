@@ -47,6 +47,7 @@ mod report_html;
 mod simulate;
 mod slurm_scripts;
 mod standard_profiles_seed;
+mod stats_importance;
 mod track_cli;
 mod track_irregularity;
 mod track_measured;
