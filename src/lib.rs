@@ -8,13 +8,15 @@
 //! semi-Markov operation model, histories and passage accounting, [`scenario`] ties a
 //! network, a fleet and run settings together, [`simulate`] runs one section's wear loop,
 //! [`planner`] the fleet forecast, [`validate`] the field validation against the seeds'
-//! measurements, [`report`] draws and writes results, [`cli`] maps the command line onto the
+//! measurements, [`calibrate`] the wear coefficient fitted to a fleet's own measurement
+//! campaigns, [`report`] draws and writes results, [`cli`] maps the command line onto the
 //! library.
 //!
 //! Cargo features: `report` (tables with polars, plots with plotters) and `cli` (the
 //! binary; implies `report`) are on by default; without them the library is the physics
 //! and the planner alone.
 
+pub mod calibrate;
 #[cfg(feature = "cli")]
 pub mod cli;
 pub mod contact;

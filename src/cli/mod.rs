@@ -4,6 +4,7 @@
 //! Exit codes: 0 success, 1 user error (bad input, with a message naming the file, key and
 //! value), 2 internal error (a bug: please report it).
 
+pub mod calibrate;
 pub mod contact;
 pub mod fleet;
 pub mod network;
@@ -84,6 +85,10 @@ pub enum Command {
     /// The planner's reference wheel profile of each vehicle after given distances (worn
     /// wheel classes for case files from railwear's own wheel evolution on a network).
     WheelStates(wheel_states::WheelStatesArgs),
+    /// Calibrate the wear-coefficient factor to the fleet's own measurement campaigns:
+    /// its posterior per vehicle type, predicted against measured wear, a hold-out check
+    /// with three or more campaigns, and a calibrated scenario for `railwear run`.
+    Calibrate(calibrate::CalibrateArgs),
     /// Fleets: start a fleet from its wheel measurement campaigns (`fleet import`).
     #[command(subcommand)]
     Fleet(fleet::FleetCommand),
@@ -161,5 +166,6 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::ReprofilingStudy(args) => run::study(&args),
         Command::WheelStates(args) => wheel_states::run(&args),
         Command::Fleet(command) => fleet::run(&command),
+        Command::Calibrate(args) => calibrate::run(&args),
     }
 }

@@ -25,6 +25,7 @@ pub(super) fn run_facts(scenario: &Scenario, counts: &CellCounts) -> RunFacts {
         friction: p.friction.clone(),
         lubricated_friction: has_lubricated_rails(scenario).then(|| p.lubricated_friction.clone()),
         wear_log_sd: p.wear_log_sd,
+        wear_median: p.wear_median,
         wear_law: format!("{:?}", p.wear_law),
         step: format!("{:?}", p.step),
         smoothing: format!("{:?}", p.smoothing),

@@ -89,7 +89,8 @@ fn largest_factors(s: &Scenario, samples: &[u32]) -> Vec<f64> {
     let mut kappa = vec![0.0_f64; s.planner.load_states().len()];
     for &i in samples {
         let f = draw_load_state(s, i);
-        kappa[f] = kappa[f].max(draw_wear_factor(s.run.seed, i, s.planner.wear_log_sd));
+        let factor = draw_wear_factor(s.run.seed, i, s.planner.wear_median, s.planner.wear_log_sd);
+        kappa[f] = kappa[f].max(factor);
     }
     kappa
 }

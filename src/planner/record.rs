@@ -160,6 +160,9 @@ pub struct RunFacts {
     pub lubricated_friction: Option<Vec<f64>>,
     /// Log standard deviation of the per-sample wear-coefficient factor.
     pub wear_log_sd: f64,
+    /// Median of that factor (1 unless the scenario is calibrated).
+    #[serde(default = "unit_median")]
+    pub wear_median: f64,
     /// The wear law, the step strategy and the smoothing as the scenario resolved them, in
     /// their debug form.
     pub wear_law: String,
@@ -672,4 +675,9 @@ mod seizure_watch_tests {
         assert_eq!((both.local_steps, both.growing_trajectories), (7, 1));
         assert!((both.largest_share - 0.6).abs() < 1e-15);
     }
+}
+
+/// The wear factor's median in facts written before it was recorded: 1.
+fn unit_median() -> f64 {
+    1.0
 }

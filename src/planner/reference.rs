@@ -104,6 +104,89 @@ pub fn reference_wheel_path(
     })
 }
 
+/// Every wheel position's measures along its start set's reference trajectory (as
+/// [`reference_wheel_states`], but with `wheel_positions = "each"`: each wheel under its
+/// own loads, so that measured wheels of one vehicle may start from different profiles).
+#[derive(Debug, Clone)]
+pub struct ReferenceWheelPaths {
+    /// Per fleet vehicle: its start set.
+    pub vehicle_set: Vec<usize>,
+    /// Per start set, per wheel (fleet order): (reference distance m, measures) at every
+    /// step from the start to the distance asked for or to where the trajectory stopped.
+    pub paths: Vec<Vec<Vec<(f64, WheelState)>>>,
+    /// Per start set: why its trajectory stopped before the distance asked for, if it did.
+    pub stopped: Vec<Option<String>>,
+}
+
+/// [`ReferenceWheelPaths`] of `scenario`'s fleet, each start set followed to the largest
+/// `until_m[v]` of its vehicles `v` (fleet order; 0 for all of them leaves it at its start).
+pub fn reference_wheel_paths(
+    scenario: &Scenario,
+    until_m: &[f64],
+) -> Result<ReferenceWheelPaths, PlannerError> {
+    with_trajectories(
+        scenario,
+        WheelPositions::Each,
+        |_, vehicle_set, trajectories| {
+            let mut paths = Vec::with_capacity(trajectories.len());
+            let mut stopped = Vec::with_capacity(trajectories.len());
+            for (set, traj) in trajectories.iter().enumerate() {
+                let mut traj = lock(traj)?;
+                let target = vehicle_set
+                    .iter()
+                    .zip(until_m)
+                    .filter(|(s, _)| **s == set)
+                    .map(|(_, u)| *u)
+                    .fold(0.0, f64::max);
+                let end = if target > 0.0 {
+                    traj.extend_to(target).failure("wheel")
+                } else {
+                    None
+                };
+                let wheels = traj.steps.first().map_or(0, |s| s.measures.len());
+                paths.push(
+                    (0..wheels)
+                        .map(|w| {
+                            traj.steps
+                                .iter()
+                                .map(|s| (s.distance_m, s.measures[w]))
+                                .collect()
+                        })
+                        .collect(),
+                );
+                stopped.push(end);
+            }
+            Ok(ReferenceWheelPaths {
+                vehicle_set: vehicle_set.to_vec(),
+                paths,
+                stopped,
+            })
+        },
+    )
+}
+
+/// Every wheel position's profile (fleet order) of each start set after `distance_m` on its
+/// reference trajectory with `wheel_positions = "each"`, at the step nearest to it: (the
+/// step's own distance m, profiles). For campaigns made by the planner itself (a calibration
+/// whose true factor is known).
+pub fn reference_wheel_profiles(
+    scenario: &Scenario,
+    distance_m: f64,
+) -> Result<Vec<(f64, Vec<Profile>)>, PlannerError> {
+    with_trajectories(scenario, WheelPositions::Each, |_, _, trajectories| {
+        let mut out = Vec::with_capacity(trajectories.len());
+        for traj in trajectories {
+            let mut traj = lock(traj)?;
+            if let Some(failure) = traj.extend_to(distance_m).failure("wheel") {
+                return Err(PlannerError::Setup(format!("wheel trajectory: {failure}")));
+            }
+            let step = &traj.steps[nearest_step(&traj, distance_m)];
+            out.push((step.distance_m, step.profiles.clone()));
+        }
+        Ok(out)
+    })
+}
+
 /// Runs `read` on the reference wheel trajectories of `scenario` — per start set (its
 /// vehicle type's id), the trajectory in the friction collective's most probable state,
 /// with every wheel position on the vehicle mean and the rails against one wheel state.
@@ -111,8 +194,20 @@ fn with_reference_trajectories<T>(
     scenario: &Scenario,
     read: impl FnOnce(&[String], &[&Mutex<WheelTrajectory<'_>>]) -> Result<T, PlannerError>,
 ) -> Result<T, PlannerError> {
+    with_trajectories(scenario, WheelPositions::VehicleMean, |types, _, t| {
+        read(types, t)
+    })
+}
+
+/// [`with_reference_trajectories`] with the wheel positions given; `read` also gets each
+/// fleet vehicle's start set.
+fn with_trajectories<T>(
+    scenario: &Scenario,
+    positions: WheelPositions,
+    read: impl FnOnce(&[String], &[usize], &[&Mutex<WheelTrajectory<'_>>]) -> Result<T, PlannerError>,
+) -> Result<T, PlannerError> {
     let mut scenario = scenario.clone();
-    scenario.planner.wheel_positions = WheelPositions::VehicleMean;
+    scenario.planner.wheel_positions = positions;
     scenario.planner.rail_wheel_states = 1;
     let options = PlanOptions {
         samples: 1,
@@ -141,7 +236,7 @@ fn with_reference_trajectories<T>(
     let trajectories: Vec<_> = (0..p.starts.sets.len())
         .map(|set| &t.wheels[set][state])
         .collect();
-    read(&types, &trajectories)
+    read(&types, &p.starts.vehicle_set, &trajectories)
 }
 
 fn lock<'g, T>(m: &'g Mutex<T>) -> Result<std::sync::MutexGuard<'g, T>, PlannerError> {

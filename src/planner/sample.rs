@@ -116,13 +116,14 @@ pub fn draw_load_state(s: &crate::scenario::Scenario, sample: u32) -> usize {
     s.planner.load_state_index(friction, realisation)
 }
 
-/// Draws the wear-coefficient factor (log-normal, median 1).
-pub fn draw_wear_factor(seed: u64, sample: u32, log_sd: f64) -> f64 {
+/// Draws the wear-coefficient factor: log-normal with median `median` (1 unless the
+/// scenario is calibrated) and log standard deviation `log_sd`.
+pub fn draw_wear_factor(seed: u64, sample: u32, median: f64, log_sd: f64) -> f64 {
     if log_sd == 0.0 {
-        return 1.0;
+        return median;
     }
     let mut rng = sample_rng(seed, u64::from(sample), Purpose::WearCoefficient);
-    LogNormal::new(0.0, log_sd).map_or(1.0, |d| d.sample(&mut rng))
+    median * LogNormal::new(0.0, log_sd).map_or(1.0, |d| d.sample(&mut rng))
 }
 
 /// Runs one sample.
@@ -131,7 +132,12 @@ pub fn run_sample(ctx: &SampleContext, sample: u32) -> SampleRecord {
     let friction_state = draw_friction(s.run.seed, sample, &s.planner.friction);
     let realisation = draw_realisation(s.run.seed, sample, &s.planner.loads);
     let load_state = s.planner.load_state_index(friction_state, realisation);
-    let wear_factor = draw_wear_factor(s.run.seed, sample, s.planner.wear_log_sd);
+    let wear_factor = draw_wear_factor(
+        s.run.seed,
+        sample,
+        s.planner.wear_median,
+        s.planner.wear_log_sd,
+    );
     let mu = s.planner.friction[friction_state].0;
     let mut inputs = SampledInputs {
         friction_state: format!("μ {mu:.2}"),

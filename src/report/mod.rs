@@ -2,6 +2,7 @@
 //! Nothing here computes physics; it only draws and writes. polars is used only in
 //! [`tables`].
 
+pub mod calibration_report;
 pub mod contact_plot;
 pub mod html_report;
 pub mod network_plot;

@@ -18,8 +18,8 @@ pub fn sampled_inputs(f: &RunFacts) -> Vec<String> {
             lubricated_text(f)
         ),
         format!(
-            "wear-coefficient factor per sample, log-normal, median 1, log-sd {}",
-            f.wear_log_sd
+            "wear-coefficient factor per sample, log-normal, median {}, log-sd {}",
+            f.wear_median, f.wear_log_sd
         ),
     ]
     .into_iter()

@@ -31,7 +31,8 @@
 //! lubricated_values = [0.10, 0.15, 0.20]   # the same states on "lubricated" rails
 //!
 //! [planner.wear_coefficient]               # multiplier on the law's coefficients
-//! log_sd = 0.2                             # log-normal, median 1 (0 = fixed)
+//! log_sd = 0.2                             # log-normal (0 = fixed)
+//! median = 1.0                             # optional; `railwear calibrate` writes both
 //! ```
 //!
 //! * **Friction** (seed 001 §4.3 runs its curves with a collective of friction values and
@@ -315,6 +316,10 @@ pub struct FrictionSpec {
 #[serde(deny_unknown_fields)]
 pub struct WearCoefficientSpec {
     pub log_sd: f64,
+    /// Median of the factor (default 1: the law's coefficients as published); a calibrated
+    /// scenario carries the posterior's (issue 19).
+    #[serde(default)]
+    pub median: Option<f64>,
 }
 
 /// A `[planner]` value out of range.
@@ -341,6 +346,8 @@ pub struct PlannerSettings {
     /// Coefficient of each friction state on lubricated rails.
     pub lubricated_friction: Vec<f64>,
     pub wear_log_sd: f64,
+    /// Median of the per-sample wear-coefficient factor (1 unless calibrated).
+    pub wear_median: f64,
     pub wheel_positions: WheelPositions,
     pub step_depth: StepDepth,
     pub loads: LoadModel,
@@ -463,6 +470,16 @@ impl PlannerSettings {
                 "must be between 0 and 2",
             ));
         }
+        let wear_median = spec.wear_coefficient.and_then(|w| w.median).unwrap_or(1.0);
+        // 1/100–100: the seeds' own models were 4–18× off their field data before tuning
+        // (seed 001 Table 5-2); a factor beyond 100 is a unit error, not a calibration.
+        if !(wear_median.is_finite() && (0.01..=100.0).contains(&wear_median)) {
+            return Err(err(
+                "wear_coefficient.median",
+                wear_median.to_string(),
+                "must be between 0.01 and 100",
+            ));
+        }
         spec.loads
             .check()
             .map_err(|(key, value, reason)| err(key, value, &reason))?;
@@ -500,6 +517,7 @@ impl PlannerSettings {
             friction,
             lubricated_friction,
             wear_log_sd,
+            wear_median,
             wheel_positions: spec.wheel_positions,
             step_depth: spec.step_depth,
             loads: spec.loads,

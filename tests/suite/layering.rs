@@ -20,7 +20,7 @@ const LAYERS: &[&[&str]] = &[
     &["operation", "vehicle"],
     &["simulate", "scenario"],
     &["planner"],
-    &["validate"],
+    &["validate", "calibrate"],
     &["report"],
     &["cli"],
 ];

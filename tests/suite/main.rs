@@ -4,6 +4,7 @@
 //! `cargo test --release --test suite planner_mirror::`.
 
 mod bundled_scenarios;
+mod calibration;
 mod cli_contact;
 mod cli_errors;
 mod cli_profile;
