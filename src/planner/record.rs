@@ -637,6 +637,11 @@ pub struct PlanResult {
     pub wall_seconds: f64,
 }
 
+/// The wear factor's median in facts written before it was recorded: 1.
+fn unit_median() -> f64 {
+    1.0
+}
+
 #[cfg(test)]
 mod seizure_watch_tests {
     use super::SeizureWatch;
@@ -675,9 +680,4 @@ mod seizure_watch_tests {
         assert_eq!((both.local_steps, both.growing_trajectories), (7, 1));
         assert!((both.largest_share - 0.6).abs() < 1e-15);
     }
-}
-
-/// The wear factor's median in facts written before it was recorded: 1.
-fn unit_median() -> f64 {
-    1.0
 }
