@@ -139,5 +139,57 @@ fn the_posterior_finds_the_factor_a_planner_made_campaign_was_made_with() {
     let calibrated = Scenario::load(&path).unwrap();
     assert!((calibrated.planner.wear_median / p.log_mean.exp() - 1.0).abs() < 1e-5);
     assert!((calibrated.planner.wear_log_sd - p.log_sd).abs() < 1e-6);
+    // The report: every prediction in the table and the CSV, a plot.
+    use railwear::report::calibration_report::{
+        calibration_markdown, plot_predicted_vs_measured, predictions_csv,
+    };
+    let md = calibration_markdown(&c, Path::new("ring.toml"), Path::new("campaigns.csv"));
+    assert!(md.contains("| all | 8 |"), "{md}");
+    assert!(md.contains("of 24 measured changes lie inside"), "{md}");
+    assert_eq!(predictions_csv(&c).lines().count(), 1 + 48);
+    plot_predicted_vs_measured(&dir.join("p.svg"), &c).unwrap();
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn the_command_refuses_a_manifest_without_two_campaigns_and_absurd_draws() {
+    use std::process::Command;
+    let dir = std::env::temp_dir().join(format!("railwear-calibrate-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let new = Path::new(env!("CARGO_MANIFEST_DIR")).join("fleets/wheels/s1002.csv");
+    let manifest = dir.join("one.csv");
+    std::fs::write(
+        &manifest,
+        format!(
+            "vehicle,axle,side,file,date,odometer_km,diameter_mm\nC1,1,a,{},2025-01-10,0,920\n",
+            new.display()
+        ),
+    )
+    .unwrap();
+    let scenario =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/planner_exact/scenario.toml");
+    let run = |extra: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_railwear"))
+            .arg("calibrate")
+            .arg(&scenario)
+            .arg("--campaigns")
+            .arg(&manifest)
+            .arg("--out")
+            .arg(dir.join("out"))
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    let one = run(&[]);
+    assert_eq!(one.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&one.stderr);
+    assert!(
+        err.contains("no wheel is measured in two campaigns"),
+        "{err}"
+    );
+    assert!(!dir.join("out").exists(), "nothing written");
+    let draws = run(&["--draws", "5"]);
+    assert_eq!(draws.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&draws.stderr).contains("--draws 5"));
     std::fs::remove_dir_all(&dir).ok();
 }
