@@ -1599,6 +1599,16 @@ impl<'a> RailTrajectory<'a> {
         .map_err(|(_, e)| format!("rail update at {at:.0} axle passages: {e}"))
     }
 
+    /// The loads of rails inside a controlled step, on contact tables built for them.
+    fn loads_on_own_tables(&mut self, rails: Vec<Profile>) -> Result<[WearLoad; 2], String> {
+        let rails: [Profile; 2] = rails
+            .try_into()
+            .map_err(|_| "a rail update returned other than two rails".to_string())?;
+        self.clear_tables();
+        self.loads_at(&rails)?
+            .ok_or_else(|| "the rails lost their traffic inside a step".to_string())
+    }
+
     /// A controlled step of the rails (see [`WheelTrajectory`]'s and
     /// [`crate::wear::step_control`]): the step taken and the new rails. The midpoint state
     /// is evaluated on tables of its own rails, so that the estimate sees the contact
@@ -1615,13 +1625,7 @@ impl<'a> RailTrajectory<'a> {
         loop {
             let (half, mid) = self.update_rails(start, loads, 0.5 * step)?;
             step = 2.0 * half;
-            let mid: [Profile; 2] = mid
-                .try_into()
-                .map_err(|_| "a rail update returned other than two rails".to_string())?;
-            self.clear_tables();
-            let mid_loads = self
-                .loads_at(&mid)?
-                .ok_or_else(|| "the rails lost their traffic inside a step".to_string())?;
+            let mid_loads = self.loads_on_own_tables(mid)?;
             let (taken, next) = self.update_rails(start, &mid_loads, step)?;
             let (_, euler) = self.update_rails(start, loads, taken)?;
             let error_m = state_error_m(start, &euler, &next)?;
@@ -1650,14 +1654,7 @@ impl<'a> RailTrajectory<'a> {
         let mut rejections = 0;
         loop {
             let (taken, euler) = self.update_rails(start, loads, step)?;
-            let end: [Profile; 2] = euler
-                .clone()
-                .try_into()
-                .map_err(|_| "a rail update returned other than two rails".to_string())?;
-            self.clear_tables();
-            let end_loads = self
-                .loads_at(&end)?
-                .ok_or_else(|| "the rails lost their traffic inside a step".to_string())?;
+            let end_loads = self.loads_on_own_tables(euler.clone())?;
             let mean = trapezoid_loads(loads, &end_loads)?;
             let mean = two_rails(mean)?;
             let (_, trapezoid) = self.update_rails(start, &mean, taken)?;

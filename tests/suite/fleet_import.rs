@@ -34,6 +34,19 @@ fn campaign_dir(name: &str) -> PathBuf {
 
 const HEADER: &str = "vehicle,axle,side,file,date,odometer_km,diameter_mm\n";
 
+/// `railwear fleet import DIR/manifest.csv --fleet fleets/sirio.toml -o OUT`.
+fn import(dir: &Path, out: &Path) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_railwear"))
+        .args(["fleet", "import"])
+        .arg(dir.join("manifest.csv"))
+        .arg("--fleet")
+        .arg(root().join("fleets/sirio.toml"))
+        .arg("-o")
+        .arg(out)
+        .output()
+        .unwrap()
+}
+
 fn sirio() -> Fleet {
     Fleet::load(&root().join("fleets/sirio.toml")).unwrap()
 }
@@ -96,15 +109,7 @@ fn every_wheel_starts_from_its_latest_measurement_and_the_vehicle_from_its_odome
     // The command writes a fleet that loads from another folder, with the same state.
     let out = dir.join("out/measured.toml");
     std::fs::create_dir_all(dir.join("out")).unwrap();
-    let run = Command::new(env!("CARGO_BIN_EXE_railwear"))
-        .args(["fleet", "import"])
-        .arg(dir.join("manifest.csv"))
-        .arg("--fleet")
-        .arg(root().join("fleets/sirio.toml"))
-        .arg("-o")
-        .arg(&out)
-        .output()
-        .unwrap();
+    let run = import(&dir, &out);
     assert!(
         run.status.success(),
         "{}",
@@ -139,15 +144,7 @@ fn every_wheel_starts_from_its_latest_measurement_and_the_vehicle_from_its_odome
     let text = std::fs::read_to_string(&out).unwrap();
     assert!(text.contains("# Measured state written by `railwear fleet import`"));
     // An existing output is not replaced without --overwrite (exit 1, file unchanged).
-    let again = Command::new(env!("CARGO_BIN_EXE_railwear"))
-        .args(["fleet", "import"])
-        .arg(dir.join("manifest.csv"))
-        .arg("--fleet")
-        .arg(root().join("fleets/sirio.toml"))
-        .arg("-o")
-        .arg(&out)
-        .output()
-        .unwrap();
+    let again = import(&dir, &out);
     assert_eq!(again.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&again.stderr).contains("--overwrite"));
     assert_eq!(std::fs::read_to_string(&out).unwrap(), text);

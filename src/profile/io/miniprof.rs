@@ -99,7 +99,12 @@ pub(super) fn parse(
             ));
         }
     }
-    let axes = match kind {
+    Ok((raw, axes(kind)))
+}
+
+/// MiniProf's axes (module docs), shared by its legacy export.
+pub(super) fn axes(kind: ProfileKind) -> FileAxes {
+    match kind {
         ProfileKind::Wheel => FileAxes {
             to_metres: MM,
             mirror_y: false,
@@ -110,6 +115,5 @@ pub(super) fn parse(
             mirror_y: true,
             z_down: false,
         },
-    };
-    Ok((raw, axes))
+    }
 }

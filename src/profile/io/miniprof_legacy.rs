@@ -27,7 +27,7 @@ use super::text::parse_number;
 use super::RawPoints;
 use crate::profile::clean::FileAxes;
 use crate::profile::error::ProfileFileError;
-use crate::profile::{ProfileKind, MM};
+use crate::profile::ProfileKind;
 
 /// Pair-like lines tolerated in the header (a header of free text with an odd "1 2" line);
 /// more, and the last non-pair line is taken to be a garbled point line among the points.
@@ -131,19 +131,7 @@ pub(super) fn parse(
         ));
         raw.lines.push(number);
     }
-    let axes = match kind {
-        ProfileKind::Wheel => FileAxes {
-            to_metres: MM,
-            mirror_y: false,
-            z_down: true,
-        },
-        ProfileKind::Rail => FileAxes {
-            to_metres: MM,
-            mirror_y: true,
-            z_down: false,
-        },
-    };
-    Ok((raw, axes))
+    Ok((raw, super::miniprof::axes(kind)))
 }
 
 /// 1-based number of the first non-blank line (the signature's).
