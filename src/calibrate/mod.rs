@@ -11,7 +11,8 @@
 //!   of the earlier campaign: wear loads are proportional to κ, so with factor κ the wheel
 //!   after Δx is the reference wheel after κ·Δx ([`crate::planner::trajectory`], linear
 //!   scaling). The prediction of a pair is the reference path's change over κ·Δx, linear
-//!   between its steps.
+//!   between its steps. A wheel of the vehicle not measured on the earlier date keeps the
+//!   fleet's initial profile in that trajectory (it shares the vehicle's curving).
 //! * **Measurement error.** Each measure of each profile has an independent Gaussian error
 //!   of the manifest's repeatability (MiniProf ≈ 0.1 mm, issue 19), so a change has
 //!   σ² = r₁² + r₂². Sd, Sh and qR of a wheel are taken as independent (a simplification:
