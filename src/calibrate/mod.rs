@@ -41,6 +41,7 @@ use crate::profile::measures::wheel_measures;
 use crate::profile::{ProfileKind, MM};
 use crate::scenario::Scenario;
 use crate::stats::importance::{importance_posterior, LogNormal, Posterior};
+use crate::stats::weighted_quantile_sorted;
 
 /// A gain of Sd between two campaigns above which the wheel was turned in between, m: wear
 /// only thins a flange, and 1 mm is ten times MiniProf's repeatability.
@@ -126,9 +127,15 @@ pub fn wheel_pairs(
             .find(|v| v.id == vehicle)
             .ok_or_else(|| CalibrationError::Data(format!("{vehicle}: not in the fleet")))?;
         let vehicle_type = fleet.vehicle_types[v.vehicle_type].id.clone();
-        for w in rows.windows(2) {
+        // Each campaign's profile measured once: a middle campaign ends one pair and
+        // starts the next.
+        let measures = rows
+            .iter()
+            .map(|r| measures_of(r))
+            .collect::<Result<Vec<_>, _>>()?;
+        for (k, w) in rows.windows(2).enumerate() {
             let (from, to) = (w[0], w[1]);
-            let (a, b) = (measures_of(from)?, measures_of(to)?);
+            let (a, b) = (measures[k], measures[k + 1]);
             let measured_m = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
             if measured_m[0] > TURNED_SD_GAIN_M {
                 notes.push(format!(
@@ -369,27 +376,21 @@ fn predict(
     let at = |kappa: f64| path.change_over(kappa * pair.distance_m);
     let nominal = at(1.0);
     let calibrated = at(posterior.median);
+    // Each weighted draw's predicted changes, once for the three measures.
+    let changes: Vec<([f64; 3], f64)> = posterior
+        .draws
+        .iter()
+        .zip(&posterior.weights)
+        .filter(|(_, w)| **w > 0.0)
+        .filter_map(|(k, w)| at(*k).map(|c| (c, *w)))
+        .collect();
+    let total: f64 = changes.iter().map(|c| c.1).sum();
     (0..3)
         .map(|m| {
-            let mut weighted: Vec<(f64, f64)> = posterior
-                .draws
-                .iter()
-                .zip(&posterior.weights)
-                .filter(|(_, w)| **w > 0.0)
-                .filter_map(|(k, w)| at(*k).map(|c| (c[m], *w)))
-                .collect();
+            let mut weighted: Vec<(f64, f64)> = changes.iter().map(|(c, w)| (c[m], *w)).collect();
             weighted.sort_by(|a, b| a.0.total_cmp(&b.0));
-            let q = |p: f64| {
-                let total: f64 = weighted.iter().map(|x| x.1).sum();
-                let mut c = 0.0;
-                for (x, w) in &weighted {
-                    c += w / total;
-                    if c >= p {
-                        return *x;
-                    }
-                }
-                weighted.last().map_or(f64::NAN, |x| x.0)
-            };
+            let (values, weights): (Vec<f64>, Vec<f64>) = weighted.into_iter().unzip();
+            let q = |p: f64| weighted_quantile_sorted(&values, &weights, total, p);
             let widen = Z95 * pair.sigma_m;
             Prediction {
                 pair: i,

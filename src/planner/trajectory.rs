@@ -707,16 +707,10 @@ fn approach(
 
 /// The mean of a vehicle's wheel loads, for every wheel (`wheel_positions = "vehicle_mean"`;
 /// the wheels share one profile, so their loads lie on the same nodes).
-/// ½(a + b) load by load: the trapezoidal rule's load over a step from start loads `a` and
-/// end loads `b` (on corresponding nodes).
-fn trapezoid_loads(a: &[WearLoad], b: &[WearLoad]) -> Result<Vec<WearLoad>, String> {
-    a.iter()
-        .zip(b)
-        .map(|(a, b)| {
-            WearLoad::weighted_average(&[(a, 0.5), (b, 0.5)])
-                .ok_or_else(|| "trapezoid loads: no weight".to_string())
-        })
-        .collect()
+/// ½(a + b) load by load: the trapezoidal rule's loads over a step from start loads `a`
+/// and end loads `b` ([`WearLoad::trapezoid_with`]).
+fn trapezoid_loads(a: &[WearLoad], b: &[WearLoad]) -> Vec<WearLoad> {
+    a.iter().zip(b).map(|(a, b)| a.trapezoid_with(b)).collect()
 }
 
 fn vehicle_mean(loads: &[WearLoad]) -> Result<Vec<WearLoad>, String> {
@@ -1032,7 +1026,7 @@ impl<'a> WheelTrajectory<'a> {
             let (taken_m, euler) = self.update_wheels(start, loads, step_m)?;
             self.use_geometry(&euler);
             let end_loads = self.loads_at(&euler)?;
-            let mean = trapezoid_loads(loads, &end_loads)?;
+            let mean = trapezoid_loads(loads, &end_loads);
             let (_, trapezoid) = self.update_wheels(start, &mean, taken_m)?;
             let error_m = state_error_m(start, &euler, &trapezoid)?;
             if self.tracing.steps {
@@ -1655,8 +1649,7 @@ impl<'a> RailTrajectory<'a> {
         loop {
             let (taken, euler) = self.update_rails(start, loads, step)?;
             let end_loads = self.loads_on_own_tables(euler.clone())?;
-            let mean = trapezoid_loads(loads, &end_loads)?;
-            let mean = two_rails(mean)?;
+            let mean = two_rails(trapezoid_loads(loads, &end_loads))?;
             let (_, trapezoid) = self.update_rails(start, &mean, taken)?;
             let error_m = state_error_m(start, &euler, &trapezoid)?;
             match self

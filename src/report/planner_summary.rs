@@ -530,9 +530,14 @@ fn wear_steps_section(s: &mut String, w: &crate::planner::record::StepCounts, st
     );
 }
 
+/// Whether the facts' debug form of the strategy has the trapezoid estimate.
+fn trapezoid_estimate(step: &str) -> bool {
+    step.contains("estimate: Trapezoid")
+}
+
 /// What a controlled strategy's steps are, from the facts' debug form of the strategy.
 fn controlled_steps_are(step: &str) -> &'static str {
-    if step.contains("estimate: Trapezoid") {
+    if trapezoid_estimate(step) {
         "Euler steps checked against the trapezoidal rule with their end state's loads"
     } else {
         "midpoint steps"
@@ -613,7 +618,7 @@ fn path_error_table(s: &mut String, f: &Forecast) {
          rebuilt); on the reproduction ring it is 3–7 µm of Sd where halving the step moves \
          Sd by 18–78 µm. The coarse/fine pair of `--step-check` sees both.{}\n",
         controlled.map_or(String::new(), |which| {
-            if step.contains("estimate: Trapezoid") {
+            if trapezoid_estimate(step) {
                 format!(
                     " {which} controlled Euler steps (trapezoid estimate): this describes the \
                  steps taken."

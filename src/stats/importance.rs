@@ -68,14 +68,7 @@ impl Posterior {
     /// The weighted quantile at `p` ∈ [0, 1]: the smallest draw whose cumulative weight
     /// reaches p.
     pub fn quantile(&self, p: f64) -> f64 {
-        let mut cumulative = 0.0;
-        for (x, w) in self.draws.iter().zip(&self.weights) {
-            cumulative += w;
-            if cumulative >= p {
-                return *x;
-            }
-        }
-        *self.draws.last().expect("a posterior has draws")
+        super::quantile::weighted_quantile_sorted(&self.draws, &self.weights, 1.0, p)
     }
 }
 

@@ -19,4 +19,4 @@ pub use empirical::{draw_empirical, empirical, EmpiricalError};
 pub use manifold::Manifold;
 pub use moments::MeanVariance;
 pub use quadrature::trapezoid_weights;
-pub use quantile::{quantile_sorted, SampleSet};
+pub use quantile::{quantile_sorted, weighted_quantile_sorted, SampleSet};

@@ -19,6 +19,20 @@ pub fn quantile_sorted(sorted: &[f64], p: f64) -> f64 {
     }
 }
 
+/// Quantile `p` of weighted values sorted increasing (`values[i]` with weight
+/// `weights[i]`, the weights summing to `total`): the smallest value whose cumulative
+/// weight reaches p·total. NaN when empty.
+pub fn weighted_quantile_sorted(values: &[f64], weights: &[f64], total: f64, p: f64) -> f64 {
+    let mut cumulative = 0.0;
+    for (x, w) in values.iter().zip(weights) {
+        cumulative += w;
+        if cumulative >= p * total {
+            return *x;
+        }
+    }
+    values.last().copied().unwrap_or(f64::NAN)
+}
+
 /// A multiset of values with exact quantiles; merging is a union.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct SampleSet {

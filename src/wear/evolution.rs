@@ -427,9 +427,7 @@ impl ControlledStep<'_> {
             };
             let end_load = load_of(&euler, role)?;
             check_load(&end_load, self.start)?;
-            let mean = WearLoad::weighted_average(&[(self.load, 0.5), (&end_load, 0.5)])
-                .ok_or(EvolutionError::NoWear)?;
-            let trapezoid = self.update(&mean, amount, scratch)?;
+            let trapezoid = self.update(&self.load.trapezoid_with(&end_load), amount, scratch)?;
             let error = measure_gap_m(self.start, &euler, &trapezoid)
                 .map_err(|source| EvolutionError::Estimate { step, source })?;
             match decide(amount, error, tolerance_m, rejections) {

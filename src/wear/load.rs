@@ -136,6 +136,15 @@ impl WearLoad {
 
     /// Weighted average of loads on one grid, weights normalised (seed 000: average over
     /// simulations with weights p_k; seed 003: class-weighted rail load Σ_j w_ij p_j).
+    /// ½(self + end) node by node: the trapezoidal rule's load over a step from this start
+    /// load to the end state's `end` (on corresponding nodes; a controlled step's estimate).
+    pub fn trapezoid_with(&self, end: &WearLoad) -> WearLoad {
+        let mut out = WearLoad::zero(self.basis, self.depth.len());
+        out.add_scaled(self, 0.5);
+        out.add_scaled(end, 0.5);
+        out
+    }
+
     pub fn weighted_average(loads: &[(&WearLoad, f64)]) -> Option<WearLoad> {
         let (first, _) = loads.first()?;
         let total: f64 = loads.iter().map(|(_, w)| w).sum();

@@ -76,10 +76,13 @@ fn classify(line: &str) -> Line<'_> {
     }
 }
 
+/// Parses a legacy export read as `kind`; `declared` is the kind its signature states
+/// ([`signature`]).
 pub(super) fn parse(
     path: &Path,
     content: &str,
     kind: ProfileKind,
+    declared: Option<ProfileKind>,
 ) -> Result<(RawPoints, FileAxes), ProfileFileError> {
     let syntax = |line: usize, message: String| ProfileFileError::Syntax {
         path: path.to_path_buf(),
@@ -106,9 +109,7 @@ pub(super) fn parse(
         ));
     }
     let mut raw = RawPoints {
-        declared_kind: signature(content)
-            .flatten()
-            .map(|k| (k, first_line(content))),
+        declared_kind: declared.map(|k| (k, first_line(content))),
         ..Default::default()
     };
     for (index, line) in lines.iter().enumerate().take(header_end + 1) {

@@ -171,15 +171,16 @@ pub fn read_profile_str(
         ProfileFormat::MiniProfLegacy => {
             let declared = legacy.flatten();
             match options.kind.or(declared).or(ext_kind) {
-                Some(kind) => miniprof_legacy::parse(path, content, kind)?,
+                Some(kind) => miniprof_legacy::parse(path, content, kind, declared)?,
                 None => {
                     // `MINIPROF <version>` in a file whose name does not say: the kind
                     // from the lateral extent, as for a bare text file.
-                    let (raw, axes) = miniprof_legacy::parse(path, content, ProfileKind::Wheel)?;
+                    let (raw, axes) =
+                        miniprof_legacy::parse(path, content, ProfileKind::Wheel, declared)?;
                     if extent_mm(&raw, axes) > WHEEL_MIN_EXTENT_MM {
                         (raw, axes)
                     } else {
-                        miniprof_legacy::parse(path, content, ProfileKind::Rail)?
+                        miniprof_legacy::parse(path, content, ProfileKind::Rail, declared)?
                     }
                 }
             }
