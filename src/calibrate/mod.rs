@@ -11,8 +11,12 @@
 //!   of the earlier campaign: wear loads are proportional to κ, so with factor κ the wheel
 //!   after Δx is the reference wheel after κ·Δx ([`crate::planner::trajectory`], linear
 //!   scaling). The prediction of a pair is the reference path's change over κ·Δx, linear
-//!   between its steps. A wheel of the vehicle not measured on the earlier date keeps the
-//!   fleet's initial profile in that trajectory (it shares the vehicle's curving).
+//!   between its steps. The earlier profiles are measured wheels of the planner
+//!   ([`crate::planner::join`]): each joins its design's trajectory at its equivalent state
+//!   where that is within the scenario's tolerance, so every campaign shares one
+//!   trajectory per vehicle type; a vehicle that does not join gets its own from its
+//!   measured profiles. A wheel of the vehicle not measured on the earlier date keeps the
+//!   fleet's profile in that trajectory (it shares the vehicle's curving).
 //! * **Measurement error.** Each measure of each profile has an independent Gaussian error
 //!   of the manifest's repeatability (MiniProf ≈ 0.1 mm, issue 19), so a change has
 //!   σ² = r₁² + r₂². Sd, Sh and qR of a wheel are taken as independent (a simplification:
@@ -33,7 +37,7 @@
 use std::collections::BTreeMap;
 
 use crate::fleet::campaign::{CampaignRow, Manifest};
-use crate::fleet::{Fleet, InitialProfile, Vehicle, VehicleSide, Wheel};
+use crate::fleet::{Fleet, Vehicle, VehicleSide};
 use crate::planner::reference::{reference_wheel_paths, ReferenceWheelPaths};
 use crate::planner::trajectory::WheelState;
 use crate::profile::io::{read_profile, ReadOptions};
@@ -434,12 +438,9 @@ fn pair_paths(
             .iter()
             .filter(|p| &p.vehicle == vehicle && p.from.date == *date)
         {
-            v.wheels[Vehicle::wheel_index(p.axle, p.side)] = Wheel {
-                axle: p.axle,
-                side: p.side,
-                initial: InitialProfile::File(p.from.resolved.clone()),
-                diameter_m: p.from.diameter_mm * MM,
-            };
+            let wheel = &mut v.wheels[Vehicle::wheel_index(p.axle, p.side)];
+            wheel.measured = Some(p.from.resolved.clone());
+            wheel.diameter_m = p.from.diameter_mm * MM;
         }
         vehicles.push(v);
     }
@@ -457,19 +458,24 @@ fn pair_paths(
         })
         .collect();
     let ReferenceWheelPaths {
-        vehicle_set,
         paths,
         stopped,
+        measured_start,
     } = reference_wheel_paths(&calibration, &until)?;
-    for (set, reason) in stopped.iter().enumerate() {
+    if measured_start.own_vehicles > 0 {
+        notes.push(format!(
+            "{} of {} campaign starts are more than {:.2} mm (measures or shape) from their \
+             reference path and got trajectories of their own",
+            measured_start.own_vehicles,
+            starts.len(),
+            measured_start.tolerance_m * 1e3
+        ));
+    }
+    for ((vehicle, date), reason) in starts.iter().zip(&stopped) {
         if let Some(r) = reason {
-            let reached_km = paths[set]
-                .first()
-                .and_then(|w| w.last())
-                .map_or(0.0, |s| s.0 / 1e3);
             notes.push(format!(
-                "start set {set}: the reference trajectory stopped at {reached_km:.0} km \
-                 ({r}); factors beyond it have no prediction"
+                "{vehicle} from {date}: the reference trajectory stopped ({r}); factors \
+                 beyond it have no prediction"
             ));
         }
     }
@@ -480,8 +486,7 @@ fn pair_paths(
                 .iter()
                 .position(|(vehicle, date)| vehicle == &p.vehicle && *date == p.from.date)
                 .expect("every pair has its start");
-            let set = vehicle_set[v];
-            let path = paths[set][Vehicle::wheel_index(p.axle, p.side)].clone();
+            let path = paths[v][Vehicle::wheel_index(p.axle, p.side)].clone();
             let reach_m = path.last().map_or(0.0, |s| s.0);
             PairPath { path, reach_m }
         })

@@ -571,17 +571,26 @@ pub fn measured_fleet_toml(
                     .iter()
                     .find(|m| (m.axle, m.side) == (wheel.axle, wheel.side))
             });
-            match (measured_wheel, &wheel.initial) {
+            // The design profile stays the base fleet's (a turning restores it); the
+            // measured profile is where the wheel starts.
+            match &wheel.initial {
+                InitialProfile::Class(c) => {
+                    w.insert("class", fleet.wheel_classes[*c].id.as_str().into());
+                }
+                InitialProfile::File(p) => {
+                    w.insert("profile", rebase(p).into());
+                }
+            }
+            match (measured_wheel, &wheel.measured) {
                 (Some(m), _) => {
-                    w.insert("profile", rebase(&m.row.resolved).into());
+                    w.insert("measured", rebase(&m.row.resolved).into());
                     w.insert("diameter_mm", m.row.diameter_mm.into());
                 }
-                (None, InitialProfile::Class(c)) => {
-                    w.insert("class", fleet.wheel_classes[*c].id.as_str().into());
+                (None, Some(p)) => {
+                    w.insert("measured", rebase(p).into());
                     w.insert("diameter_mm", (wheel.diameter_m * 1e3).into());
                 }
-                (None, InitialProfile::File(p)) => {
-                    w.insert("profile", rebase(p).into());
+                (None, None) => {
                     w.insert("diameter_mm", (wheel.diameter_m * 1e3).into());
                 }
             }

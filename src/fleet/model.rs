@@ -89,8 +89,34 @@ pub struct Wheel {
     /// Axle position from end 1, 1-based.
     pub axle: u32,
     pub side: VehicleSide,
+    /// The wheel's design profile: the reference its wear is followed from, and the
+    /// profile a turning restores.
     pub initial: InitialProfile,
+    /// Its measured profile today (`measured` in the fleet file, written by
+    /// `railwear fleet import`), if it is not at its design profile.
+    pub measured: Option<PathBuf>,
+    /// Its current diameter, m.
     pub diameter_m: f64,
+}
+
+impl Wheel {
+    /// The file of the profile the wheel runs on today: its measured one, or its design
+    /// profile's (`classes`: the fleet's wheel classes).
+    pub fn current_profile<'f>(&'f self, classes: &'f [WheelClass]) -> &'f Path {
+        match (&self.measured, &self.initial) {
+            (Some(m), _) => m,
+            (None, InitialProfile::File(p)) => p,
+            (None, InitialProfile::Class(c)) => &classes[*c].profile,
+        }
+    }
+
+    /// The file of its design profile (`classes`: the fleet's wheel classes).
+    pub fn design_profile<'f>(&'f self, classes: &'f [WheelClass]) -> &'f Path {
+        match &self.initial {
+            InitialProfile::File(p) => p,
+            InitialProfile::Class(c) => &classes[*c].profile,
+        }
+    }
 }
 
 /// A vehicle simulated wheel by wheel.
@@ -532,18 +558,27 @@ fn vehicle(v: &VehicleSpec, key: &str, base: &Path, names: &Names) -> Result<Veh
                 format!("vehicle type \"{}\" has axles 1..={}", vt.id, vt.axles),
             ));
         }
-        let initial = match (&w.class, &w.profile) {
-            (Some(c), None) => InitialProfile::Class(names.class(&format!("{wkey}.class"), c)?),
-            (None, Some(f)) => {
+        let initial = match (&w.class, &w.profile, default_class) {
+            (Some(c), None, _) => {
+                InitialProfile::Class(names.class(&format!("{wkey}.class"), c)?)
+            }
+            (None, Some(f), _) => {
                 InitialProfile::File(wheel_profile(&format!("{wkey}.profile"), f, base)?)
             }
+            // A measured wheel of a vehicle whose wheels are of one class.
+            (None, None, Some(c)) if w.measured.is_some() => InitialProfile::Class(c),
             _ => {
                 return Err(FleetError::invalid(
                     wkey,
-                    "give exactly one of `class` and `profile`",
+                    "give exactly one of `class` and `profile` (the design profile;                      `measured` is the wheel's profile today)",
                 ))
             }
         };
+        let measured = w
+            .measured
+            .as_deref()
+            .map(|f| wheel_profile(&format!("{wkey}.measured"), f, base))
+            .transpose()?;
         let index = Vehicle::wheel_index(w.axle, w.side);
         if wheels[index].is_some() {
             return Err(FleetError::invalid(
@@ -559,6 +594,7 @@ fn vehicle(v: &VehicleSpec, key: &str, base: &Path, names: &Names) -> Result<Veh
             axle: w.axle,
             side: w.side,
             initial,
+            measured,
             diameter_m,
         });
     }
@@ -578,6 +614,7 @@ fn vehicle(v: &VehicleSpec, key: &str, base: &Path, names: &Names) -> Result<Veh
                     axle,
                     side,
                     diameter_m: initial_diameter(&initial, default_diameter, names, vt),
+                    measured: None,
                     initial,
                 }
             }

@@ -169,6 +169,10 @@ pub struct WheelSpec {
     pub class: Option<String>,
     #[serde(default)]
     pub profile: Option<String>,
+    /// The wheel's measured profile today (its design profile is `class` or `profile`, or
+    /// the vehicle's `wheel_class`).
+    #[serde(default)]
+    pub measured: Option<String>,
     #[serde(default)]
     pub diameter_mm: Option<f64>,
 }

@@ -9,20 +9,24 @@
 
 use std::sync::Mutex;
 
+use rayon::prelude::*;
+
 use crate::operation::LeadingEnd;
 use crate::planner::error::PlannerError;
+use crate::planner::join::{join_vehicle, JoinedWheel};
 use crate::planner::load_cells::RailSpec;
 use crate::planner::load_core::LoadCore;
 use crate::planner::prepare::Prepared;
 use crate::planner::quasi_static::{CurveCase, QuasiStaticCore};
 use crate::planner::rail_wheels::{states_of_all, RailWheelState, WheelLife, WheelStates};
+use crate::planner::record::MeasuredStart;
 use crate::planner::sample::Trajectories;
 use crate::planner::time_domain::TimeDomainCore;
 use crate::planner::trajectory::{
     RailTraffic, RailTrajectory, StepSettings, WeightedCell, WheelTrajectory,
 };
 use crate::progress::SharedProgress;
-use crate::scenario::planner_settings::{LoadModel, LoadState};
+use crate::scenario::planner_settings::{LoadModel, LoadState, MeasuredWheels};
 use crate::scenario::Scenario;
 use crate::vehicle::VehicleModel;
 
@@ -74,44 +78,8 @@ pub(super) fn build_trajectories<'a>(
         .iter()
         .enumerate()
         .map(|(set, (t, profiles))| {
-            states
-                .iter()
-                .map(|&state| {
-                    let payload = &p.vehicles.payload_weights[*t];
-                    let cells = p.wheel_cells[*t]
-                        .iter()
-                        .flat_map(|c| {
-                            let case = CurveCase {
-                                radius_m: c.radius_m,
-                                cant_m: c.cant_m,
-                                speed_mps: c.speed_mps,
-                                leading: c.leading,
-                                friction: scenario.planner.friction_on(c.friction_classes, state),
-                                lubrication: c.lubrication,
-                                track_section: Some(c.section),
-                                payload_state: 0,
-                            };
-                            at_payload_states(case, c.share, payload).map(|(case, share)| {
-                                WeightedCell {
-                                    case,
-                                    rails: c.rails.clone(),
-                                    share,
-                                }
-                            })
-                        })
-                        .collect();
-                    WheelTrajectory::new(
-                        load_core(scenario, &p.vehicles.models[*t], state),
-                        cells,
-                        p.set_grids[set].clone(),
-                        profiles.clone(),
-                        steps,
-                        observer.clone(),
-                    )
-                    .map(Mutex::new)
-                    .map_err(|m| PlannerError::Setup(format!("wheel trajectory: {m}")))
-                })
-                .collect::<Result<Vec<_>, _>>()
+            let measured = p.starts.design_of[set] != set;
+            wheel_trajectories(scenario, p, *t, set, profiles, measured, observer)
         })
         .collect::<Result<Vec<_>, _>>()?;
     let own_states = states_of_all(
@@ -136,9 +104,13 @@ pub(super) fn build_trajectories<'a>(
                 .collect::<Result<Vec<_>, _>>()
         })
         .collect::<Result<Vec<_>, _>>()?;
+    let vehicles = scenario.fleet.vehicles.len();
     Ok(Trajectories {
         wheels,
         vehicle_set: p.starts.vehicle_set.clone(),
+        turned_set: p.starts.turned_set.clone(),
+        joins: vec![vec![None; states.len()]; vehicles],
+        new_diameter_m: new_diameters(scenario),
         rails,
         rail_of: p.rails.rail_of.clone(),
         rail_track: p.rails.rail_track.clone(),
@@ -146,6 +118,189 @@ pub(super) fn build_trajectories<'a>(
         wheel_width_m: p.starts.wheel_width_m.clone(),
         wheel_class: p.wheel_class.clone(),
     })
+}
+
+/// The trajectories of start set `set` (vehicle type `t`, `profiles` in fleet order) in
+/// every load state; `measured`: the profiles are measured ones, whose depths on the
+/// design's grids are not zero at the start.
+fn wheel_trajectories<'a>(
+    scenario: &'a Scenario,
+    p: &'a Prepared,
+    t: usize,
+    set: usize,
+    profiles: &[crate::profile::Profile],
+    measured: bool,
+    observer: &SharedProgress,
+) -> Result<Vec<Mutex<WheelTrajectory<'a>>>, PlannerError> {
+    let steps = step_settings(scenario);
+    scenario
+        .planner
+        .load_states()
+        .iter()
+        .map(|&state| {
+            let payload = &p.vehicles.payload_weights[t];
+            let cells = p.wheel_cells[t]
+                .iter()
+                .flat_map(|c| {
+                    let case = CurveCase {
+                        radius_m: c.radius_m,
+                        cant_m: c.cant_m,
+                        speed_mps: c.speed_mps,
+                        leading: c.leading,
+                        friction: scenario.planner.friction_on(c.friction_classes, state),
+                        lubrication: c.lubrication,
+                        track_section: Some(c.section),
+                        payload_state: 0,
+                    };
+                    at_payload_states(case, c.share, payload).map(|(case, share)| WeightedCell {
+                        case,
+                        rails: c.rails.clone(),
+                        share,
+                    })
+                })
+                .collect();
+            WheelTrajectory::new(
+                load_core(scenario, &p.vehicles.models[t], state),
+                cells,
+                p.set_grids[set].clone(),
+                profiles.to_vec(),
+                steps,
+                observer.clone(),
+            )
+            .map(|traj| match measured {
+                true => traj.with_start_depths_on_grids(),
+                false => traj,
+            })
+            .map(Mutex::new)
+            .map_err(|m| PlannerError::Setup(format!("wheel trajectory: {m}")))
+        })
+        .collect()
+}
+
+/// Per vehicle: the diameter of a new wheelset that replaces a scrapped one, m — its first
+/// wheel's design class's, else its type's.
+fn new_diameters(scenario: &Scenario) -> Vec<f64> {
+    let fleet = &scenario.fleet;
+    fleet
+        .vehicles
+        .iter()
+        .map(|v| {
+            let class = v.wheels.first().and_then(|w| match w.initial {
+                crate::fleet::InitialProfile::Class(c) => fleet.wheel_classes[c].diameter_m,
+                crate::fleet::InitialProfile::File(_) => None,
+            });
+            class.unwrap_or(fleet.vehicle_types[v.vehicle_type].wheel_diameter_m)
+        })
+        .collect()
+}
+
+/// Joins every vehicle with measured wheels to its design set's reference trajectory in
+/// every load state ([`crate::planner::join`]), in parallel over the load states (each its
+/// own trajectory, extended as far as the search needs); a vehicle whose wheels are not
+/// within the tolerance in some load state gets trajectories of its own from its measured
+/// profiles instead. What happened is the returned [`MeasuredStart`].
+pub(super) fn join_measured<'a>(
+    scenario: &'a Scenario,
+    p: &'a Prepared,
+    t: &mut Trajectories<'a>,
+    observer: &SharedProgress,
+) -> Result<MeasuredStart, PlannerError> {
+    let MeasuredWheels::Joined { tolerance_mm } = scenario.planner.measured_wheels else {
+        let own = (0..t.vehicle_set.len()).filter(|&v| t.vehicle_set[v] != t.turned_set[v]);
+        return Ok(MeasuredStart {
+            own_vehicles: own.count() as u32,
+            ..Default::default()
+        });
+    };
+    let tolerance_m = tolerance_mm * 1e-3;
+    let joining: Vec<(usize, &Vec<Option<crate::profile::Profile>>)> = p
+        .starts
+        .joining
+        .iter()
+        .enumerate()
+        .filter_map(|(v, j)| j.as_ref().map(|j| (v, j)))
+        .collect();
+    if joining.is_empty() {
+        return Ok(MeasuredStart::default());
+    }
+    let states = scenario.planner.load_states().len();
+    let nodes = scenario.planner.wheel_nodes;
+    let policy = &scenario.fleet.reprofiling;
+    let wheels = &t.wheels;
+    let per_state: Vec<Vec<Result<Vec<JoinedWheel>, String>>> = (0..states)
+        .into_par_iter()
+        .map(|ls| {
+            joining
+                .iter()
+                .map(|&(v, measured)| {
+                    let diameter_m = scenario.fleet.vehicles[v]
+                        .wheels
+                        .first()
+                        .map_or(0.0, |w| w.diameter_m);
+                    let mut traj = wheels[p.starts.turned_set[v]][ls]
+                        .lock()
+                        .map_err(|_| "a worker panicked".to_string())?;
+                    join_vehicle(&mut traj, measured, nodes, policy, diameter_m, tolerance_m)
+                })
+                .collect()
+        })
+        .collect();
+    let mut out = MeasuredStart {
+        tolerance_m,
+        ..Default::default()
+    };
+    for (k, &(v, measured)) in joining.iter().enumerate() {
+        let mut joins = Vec::with_capacity(states);
+        for state in &per_state {
+            joins.push(state[k].clone().map_err(|m| {
+                PlannerError::Setup(format!(
+                    "vehicle {}: measured wheels: {m}",
+                    scenario.fleet.vehicles[v].id
+                ))
+            })?);
+        }
+        let misfit = joins
+            .iter()
+            .flatten()
+            .map(JoinedWheel::misfit_m)
+            .fold(0.0, f64::max);
+        if misfit <= tolerance_m {
+            out.joined_vehicles += 1;
+            out.largest_joined_misfit_m = out.largest_joined_misfit_m.max(misfit);
+            t.joins[v] = joins.into_iter().map(Some).collect();
+            continue;
+        }
+        out.own_vehicles += 1;
+        out.smallest_own_misfit_m = match out.smallest_own_misfit_m {
+            0.0 => misfit,
+            m => m.min(misfit),
+        };
+        let design = p.starts.turned_set[v];
+        let (vehicle_type, design_profiles) = &p.starts.sets[design];
+        let profiles: Vec<crate::profile::Profile> = measured
+            .iter()
+            .zip(design_profiles)
+            .map(|(m, d)| m.clone().unwrap_or_else(|| d.clone()))
+            .collect();
+        observer.note(&format!(
+            "vehicle {}: measured wheels {:.2} mm from their reference (tolerance {:.2} mm): \
+             own trajectory",
+            scenario.fleet.vehicles[v].id,
+            misfit * 1e3,
+            tolerance_mm
+        ));
+        t.wheels.push(wheel_trajectories(
+            scenario,
+            p,
+            *vehicle_type,
+            design,
+            &profiles,
+            true,
+            observer,
+        )?);
+        t.vehicle_set[v] = t.wheels.len() - 1;
+    }
+    Ok(out)
 }
 
 /// Each start set's wheel life within the horizon for [`states_of_all`]: the reference
@@ -156,8 +311,8 @@ fn wheel_lives<'s>(scenario: &'s Scenario, p: &Prepared) -> Vec<WheelLife<'s>> {
     let traffic = crate::planner::sample::daily_traffic(scenario, &p.reference, days);
     (0..p.starts.sets.len())
         .map(|set| {
-            let vehicles: Vec<usize> = (0..p.starts.vehicle_set.len())
-                .filter(|&v| p.starts.vehicle_set[v] == set)
+            let vehicles: Vec<usize> = (0..p.starts.turned_set.len())
+                .filter(|&v| p.starts.turned_set[v] == set)
                 .collect();
             let total: f64 = vehicles
                 .iter()

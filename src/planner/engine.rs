@@ -33,7 +33,7 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
-use crate::planner::build::build_trajectories;
+use crate::planner::build::{build_trajectories, join_measured};
 use crate::planner::prepare::prepare;
 use crate::planner::prewarm::prewarm;
 use crate::planner::record::{CacheStats, PlanLayout, PlanResult, SampleRecord};
@@ -121,7 +121,7 @@ fn run_policies(
         // wheel trajectory over the horizon).
         scenario.planner.rail_wheel_states = 1;
     }
-    let trajectories = build_trajectories(&scenario, &prepared, &options.progress)?;
+    let mut trajectories = build_trajectories(&scenario, &prepared, &options.progress)?;
     let pool = match options.threads {
         Some(n) => Some(
             rayon::ThreadPoolBuilder::new()
@@ -131,6 +131,11 @@ fn run_policies(
         ),
         None => None,
     };
+    let mut join = || join_measured(&scenario, &prepared, &mut trajectories, &options.progress);
+    let measured_start = match &pool {
+        Some(p) => p.install(&mut join),
+        None => join(),
+    }?;
     let bar = &options.progress;
     bar.begin((indices.len() * policies.len()) as u64);
     let deadline = options.max_minutes.map(|m| m * 60.0);
@@ -201,6 +206,7 @@ fn run_policies(
             not_run,
             cache,
             wall_seconds: started.elapsed().as_secs_f64(),
+            measured_start,
         });
     }
     bar.end();

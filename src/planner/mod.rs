@@ -10,6 +10,7 @@
 //! | wear loads of one cell (steady curving) | [`quasi_static`] |
 //! | reference wheel/rail trajectories = the wear-load cache | [`trajectory`] |
 //! | the own fleet's wheel states the rails wear against | [`rail_wheels`] |
+//! | measured wheels joined to their design's reference trajectory | [`join`] |
 //! | the reference wheel read alone (`wheel-states`, validate's wheel sites) | [`reference`] |
 //! | one Monte Carlo sample | [`sample`] |
 //! | the run: layout, rayon over samples, shards | [`engine`] |
@@ -29,6 +30,7 @@ pub mod checkpoint;
 pub mod description;
 pub mod engine;
 pub mod error;
+pub mod join;
 pub mod load_cells;
 pub mod load_core;
 pub mod numerical_error;

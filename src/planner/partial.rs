@@ -337,6 +337,7 @@ pub fn merge_results(parts: Vec<PlanResult>) -> Result<PlanResult, MergeError> {
         not_run: Vec::new(),
         cache: Default::default(),
         wall_seconds: 0.0,
+        measured_start: first.measured_start,
     };
     for part in parts {
         merged.wall_seconds += part.wall_seconds;
@@ -533,6 +534,7 @@ mod tests {
                 ..Default::default()
             },
             wall_seconds: 1.5,
+            measured_start: Default::default(),
         }
     }
 

@@ -63,7 +63,7 @@ pub(super) fn prepare(
         scenario,
         &reference,
         &mut files,
-        &starts.vehicle_set,
+        &starts.turned_set,
         &rail_wheel_sets,
     )?;
     let counts = CellCounts {

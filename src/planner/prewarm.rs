@@ -107,10 +107,15 @@ fn jobs<'t, 'a, 'p>(
     let kappa = largest_factors(s, samples);
     let mut out = Vec::new();
     for (set, per_state) in t.wheels.iter().enumerate() {
+        // The vehicles that start on the set (those turned to it later need less).
         let in_set = || (0..t.vehicle_set.len()).filter(move |&v| t.vehicle_set[v] == set);
         let total = |v: usize| traffic.vehicle_m[v].iter().sum::<f64>();
         let day = |v: usize| traffic.vehicle_m[v].iter().copied().fold(0.0, f64::max);
-        let distance = in_set().map(total).fold(0.0, f64::max);
+        // A joined vehicle starts at its wheels' equivalent states.
+        let from = |v: usize, state: usize| match (t.vehicle_set[v] == set, &t.joins[v][state]) {
+            (true, Some(j)) => j.iter().map(|w| w.from_m).fold(0.0, f64::max),
+            _ => 0.0,
+        };
         let busiest_day = in_set().map(day).fold(0.0, f64::max);
         let diameter_m = in_set()
             .map(|v| {
@@ -120,10 +125,13 @@ fn jobs<'t, 'a, 'p>(
                     .map_or(0.0, |w| w.diameter_m)
             })
             .fold(0.0, f64::max);
-        for (traj, &k) in per_state.iter().zip(&kappa) {
+        for (state, (traj, &k)) in per_state.iter().zip(&kappa).enumerate() {
             if k > 0.0 {
+                let distance = in_set()
+                    .map(|v| from(v, state) + k * total(v))
+                    .fold(0.0, f64::max);
                 let target = WheelTarget {
-                    distance_m: k * distance,
+                    distance_m: distance,
                     margin_m: k * busiest_day,
                     diameter_m,
                     policy,

@@ -635,6 +635,24 @@ pub struct PlanResult {
     pub cache: CacheStats,
     /// Wall time of the sampling, s (not part of any table, so runs stay byte-identical).
     pub wall_seconds: f64,
+    /// How the fleet's measured wheels started.
+    #[serde(default)]
+    pub measured_start: MeasuredStart,
+}
+
+/// How the fleet's measured wheels started ([`crate::planner::join`]), for the summary.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct MeasuredStart {
+    /// Vehicles with measured wheels joined to their design's reference trajectory.
+    pub joined_vehicles: u32,
+    /// Vehicles with measured wheels on trajectories of their own.
+    pub own_vehicles: u32,
+    /// Largest misfit of a joined wheel in any load state, m.
+    pub largest_joined_misfit_m: f64,
+    /// Smallest misfit that kept a vehicle off the join, m (0: none did).
+    pub smallest_own_misfit_m: f64,
+    /// The join's tolerance, m (0: `start = "own"`).
+    pub tolerance_m: f64,
 }
 
 /// The wear factor's median in facts written before it was recorded: 1.

@@ -9,11 +9,13 @@
 
 use std::sync::Mutex;
 
-use crate::planner::build::build_trajectories;
+use crate::planner::build::{build_trajectories, join_measured};
 use crate::planner::error::PlannerError;
 use crate::planner::options::PlanOptions;
 use crate::planner::prepare::prepare;
 use crate::planner::rail_wheels::nearest_step;
+use crate::planner::record::MeasuredStart;
+use crate::planner::sample::Trajectories;
 use crate::planner::shard::Shard;
 use crate::planner::trajectory::{WheelState, WheelTrajectory};
 use crate::profile::Profile;
@@ -104,22 +106,25 @@ pub fn reference_wheel_path(
     })
 }
 
-/// Every wheel position's measures along its start set's reference trajectory (as
+/// Every wheel position's measures along its vehicle's reference trajectory (as
 /// [`reference_wheel_states`], but with `wheel_positions = "each"`: each wheel under its
 /// own loads, so that measured wheels of one vehicle may start from different profiles).
+/// A vehicle with measured wheels follows its design's trajectory from its wheels'
+/// equivalent states, or a trajectory of its own ([`crate::planner::join`]).
 #[derive(Debug, Clone)]
 pub struct ReferenceWheelPaths {
-    /// Per fleet vehicle: its start set.
-    pub vehicle_set: Vec<usize>,
-    /// Per start set, per wheel (fleet order): (reference distance m, measures) at every
-    /// step from the start to the distance asked for or to where the trajectory stopped.
+    /// Per fleet vehicle, per wheel (fleet order): (distance from the vehicle's start m,
+    /// measures) at its start and at every later step of its trajectory, to the distance
+    /// asked for or to where the trajectory stopped.
     pub paths: Vec<Vec<Vec<(f64, WheelState)>>>,
-    /// Per start set: why its trajectory stopped before the distance asked for, if it did.
+    /// Per fleet vehicle: why its trajectory stopped before the distance asked for.
     pub stopped: Vec<Option<String>>,
+    /// How the measured wheels started.
+    pub measured_start: MeasuredStart,
 }
 
-/// [`ReferenceWheelPaths`] of `scenario`'s fleet, each start set followed to the largest
-/// `until_m[v]` of its vehicles `v` (fleet order; 0 for all of them leaves it at its start).
+/// [`ReferenceWheelPaths`] of `scenario`'s fleet, each vehicle `v` followed `until_m[v]`
+/// from its start (fleet order; 0 leaves it at its start).
 pub fn reference_wheel_paths(
     scenario: &Scenario,
     until_m: &[f64],
@@ -127,61 +132,73 @@ pub fn reference_wheel_paths(
     with_trajectories(
         scenario,
         WheelPositions::Each,
-        |_, vehicle_set, trajectories| {
-            let mut paths = Vec::with_capacity(trajectories.len());
-            let mut stopped = Vec::with_capacity(trajectories.len());
-            for (set, traj) in trajectories.iter().enumerate() {
-                let mut traj = lock(traj)?;
-                let target = vehicle_set
-                    .iter()
-                    .zip(until_m)
-                    .filter(|(s, _)| **s == set)
-                    .map(|(_, u)| *u)
-                    .fold(0.0, f64::max);
-                let end = if target > 0.0 {
-                    traj.extend_to(target).failure("wheel")
-                } else {
-                    None
-                };
+        |_, t, state, measured_start| {
+            let mut paths = Vec::with_capacity(until_m.len());
+            let mut stopped = Vec::with_capacity(until_m.len());
+            for (v, &until) in until_m.iter().enumerate() {
+                let mut traj = lock(&t.wheels[t.vehicle_set[v]][state])?;
+                let join = t.joins[v][state].as_deref();
+                let from = |w: usize| join.map_or(0.0, |j| j[w].from_m);
                 let wheels = traj.steps.first().map_or(0, |s| s.measures.len());
-                paths.push(
-                    (0..wheels)
-                        .map(|w| {
-                            traj.steps
-                                .iter()
-                                .map(|s| (s.distance_m, s.measures[w]))
-                                .collect()
-                        })
-                        .collect(),
-                );
-                stopped.push(end);
+                let farthest = (0..wheels).map(from).fold(0.0, f64::max) + until;
+                stopped.push(match until > 0.0 {
+                    true => traj.extend_to(farthest).failure("wheel"),
+                    false => None,
+                });
+                let path = |w: usize| -> Result<Vec<(f64, WheelState)>, PlannerError> {
+                    let start = traj
+                        .measures_at(w, from(w))
+                        .map_err(|e| PlannerError::Setup(format!("wheel trajectory: {e}")))?;
+                    let shifted = |m: WheelState| join.map_or(m, |j| j[w].measures(m));
+                    let mut out = vec![(0.0, shifted(start))];
+                    out.extend(
+                        traj.steps
+                            .iter()
+                            .filter(|s| s.distance_m > from(w))
+                            .map(|s| (s.distance_m - from(w), shifted(s.measures[w]))),
+                    );
+                    Ok(out)
+                };
+                paths.push((0..wheels).map(path).collect::<Result<Vec<_>, _>>()?);
             }
             Ok(ReferenceWheelPaths {
-                vehicle_set: vehicle_set.to_vec(),
                 paths,
                 stopped,
+                measured_start,
             })
         },
     )
 }
 
-/// Every wheel position's profile (fleet order) of each start set after `distance_m` on its
-/// reference trajectory with `wheel_positions = "each"`, at the step nearest to it: (the
-/// step's own distance m, profiles). For campaigns made by the planner itself (a calibration
-/// whose true factor is known).
+/// A reference state of a start set's wheels: (the step's own distance m, profiles in fleet
+/// order).
+pub type ReferenceProfiles = (f64, Vec<Profile>);
+
+/// Every wheel position's profile (fleet order) of each start set after each distance of
+/// `distances_m` on its reference trajectory with `wheel_positions = "each"`, at the step
+/// nearest to it: per set, per distance, (the step's own distance m, profiles). For
+/// campaigns made by the planner itself (a calibration whose true factor is known).
 pub fn reference_wheel_profiles(
     scenario: &Scenario,
-    distance_m: f64,
-) -> Result<Vec<(f64, Vec<Profile>)>, PlannerError> {
-    with_trajectories(scenario, WheelPositions::Each, |_, _, trajectories| {
-        let mut out = Vec::with_capacity(trajectories.len());
-        for traj in trajectories {
-            let mut traj = lock(traj)?;
-            if let Some(failure) = traj.extend_to(distance_m).failure("wheel") {
+    distances_m: &[f64],
+) -> Result<Vec<Vec<ReferenceProfiles>>, PlannerError> {
+    with_trajectories(scenario, WheelPositions::Each, |sets, t, state, _| {
+        let mut out = Vec::with_capacity(sets.len());
+        for per_state in &t.wheels[..sets.len()] {
+            let mut traj = lock(&per_state[state])?;
+            let farthest = distances_m.iter().copied().fold(0.0, f64::max);
+            if let Some(failure) = traj.extend_to(farthest).failure("wheel") {
                 return Err(PlannerError::Setup(format!("wheel trajectory: {failure}")));
             }
-            let step = &traj.steps[nearest_step(&traj, distance_m)];
-            out.push((step.distance_m, step.profiles.clone()));
+            out.push(
+                distances_m
+                    .iter()
+                    .map(|&x| {
+                        let step = &traj.steps[nearest_step(&traj, x)];
+                        (step.distance_m, step.profiles.clone())
+                    })
+                    .collect(),
+            );
         }
         Ok(out)
     })
@@ -194,17 +211,25 @@ fn with_reference_trajectories<T>(
     scenario: &Scenario,
     read: impl FnOnce(&[String], &[&Mutex<WheelTrajectory<'_>>]) -> Result<T, PlannerError>,
 ) -> Result<T, PlannerError> {
-    with_trajectories(scenario, WheelPositions::VehicleMean, |types, _, t| {
-        read(types, t)
-    })
+    with_trajectories(
+        scenario,
+        WheelPositions::VehicleMean,
+        |types, t, state, _| {
+            let trajectories: Vec<_> = (0..types.len()).map(|set| &t.wheels[set][state]).collect();
+            read(types, &trajectories)
+        },
+    )
 }
 
-/// [`with_reference_trajectories`] with the wheel positions given; `read` also gets each
-/// fleet vehicle's start set.
+/// Runs `read` on the trajectories of `scenario` with the wheel positions given and the
+/// measured wheels joined: `read` gets each start set's vehicle type id (the sets of the
+/// layout; trajectories of measured vehicles that did not join come after them), the
+/// trajectories, the load state of the friction collective's most probable state, and how
+/// the measured wheels started.
 fn with_trajectories<T>(
     scenario: &Scenario,
     positions: WheelPositions,
-    read: impl FnOnce(&[String], &[usize], &[&Mutex<WheelTrajectory<'_>>]) -> Result<T, PlannerError>,
+    read: impl FnOnce(&[String], &Trajectories<'_>, usize, MeasuredStart) -> Result<T, PlannerError>,
 ) -> Result<T, PlannerError> {
     let mut scenario = scenario.clone();
     scenario.planner.wheel_positions = positions;
@@ -218,7 +243,8 @@ fn with_trajectories<T>(
         progress: Default::default(),
     };
     let p = prepare(&scenario, &options)?;
-    let t = build_trajectories(&scenario, &p, &options.progress)?;
+    let mut t = build_trajectories(&scenario, &p, &options.progress)?;
+    let measured_start = join_measured(&scenario, &p, &mut t, &options.progress)?;
     let friction = &scenario.planner.friction;
     let best = friction.iter().map(|f| f.1).fold(0.0, f64::max);
     let state = scenario
@@ -233,10 +259,7 @@ fn with_trajectories<T>(
         .iter()
         .map(|(vehicle_type, _)| scenario.fleet.vehicle_types[*vehicle_type].id.clone())
         .collect();
-    let trajectories: Vec<_> = (0..p.starts.sets.len())
-        .map(|set| &t.wheels[set][state])
-        .collect();
-    read(&types, &p.starts.vehicle_set, &trajectories)
+    read(&types, &t, state, measured_start)
 }
 
 fn lock<'g, T>(m: &'g Mutex<T>) -> Result<std::sync::MutexGuard<'g, T>, PlannerError> {

@@ -25,6 +25,7 @@ use rand_distr::{Distribution, LogNormal};
 use crate::fleet::{Fleet, TurningOutcome};
 use crate::operation::SampleSettings;
 use crate::planner::cells::{RailCurveSide, SectionTrack};
+use crate::planner::join::JoinedWheel;
 use crate::planner::record::{
     RailMeasureRow, RailObservation, SampleFailure, SampleOutcome, SampleOutput, SampleRecord,
     SampledInputs, TimeToLimitRow, TrajectoryKey, TrajectoryRead, TurningRow, WheelMeasureRow,
@@ -44,6 +45,14 @@ pub struct Trajectories<'a> {
     pub wheels: Vec<Vec<Mutex<WheelTrajectory<'a>>>>,
     /// Per vehicle: its start set.
     pub vehicle_set: Vec<usize>,
+    /// Per vehicle: the set of its design profiles, which a turning restores.
+    pub turned_set: Vec<usize>,
+    /// [vehicle][load state]: its measured wheels' places on its design set's trajectory
+    /// ([`crate::planner::join`]), `None` for a vehicle that starts at the start of its own
+    /// start set's trajectory.
+    pub joins: Vec<Vec<Option<Vec<JoinedWheel>>>>,
+    /// Per vehicle: the diameter of a new wheelset (a scrapped one's replacement), m.
+    pub new_diameter_m: Vec<f64>,
     /// [rail trajectory][load state].
     pub rails: Vec<Vec<Mutex<RailTrajectory<'a>>>>,
     /// Per layout rail: its rail trajectory and side of travel.
@@ -290,15 +299,9 @@ fn evaluate(
     inputs.mean_daily_distance_m = total / (traffic.vehicle_m.len().max(1) * days.max(1)) as f64;
     let mut out = SampleOutput::default();
     for v in 0..s.fleet.vehicles.len() {
-        let mut farthest_m = 0.0;
         let daily = &traffic.vehicle_m[v];
-        let run = run_vehicle(ctx, v, load_state, kappa, daily, &mut out, &mut farthest_m);
-        let key = TrajectoryKey::Wheel {
-            set: ctx.trajectories.vehicle_set[v] as u32,
-            load_state: load_state as u32,
-        };
-        farthest.note(key, farthest_m);
-        run.map_err(|r| Failure::at("wheel wear", r))?;
+        run_vehicle(ctx, v, load_state, kappa, daily, &mut out, farthest)
+            .map_err(|r| Failure::at("wheel wear", r))?;
     }
     run_rails(ctx, load_state, kappa, &traffic.track, &mut out, farthest)
         .map_err(|r| Failure::at("rail wear", r))?;
@@ -306,11 +309,35 @@ fn evaluate(
 }
 
 /// A vehicle's wheels over the horizon.
-struct VehicleRun {
+struct VehicleRun<'t> {
     since_m: f64,
     odometer_m: f64,
     diameter_m: f64,
     limit_recorded: Vec<bool>,
+    /// The start set it runs on (its start set, then its design set once turned).
+    set: usize,
+    /// Its measured wheels' places on the set's trajectory until its first turning.
+    join: Option<&'t [JoinedWheel]>,
+}
+
+impl VehicleRun<'_> {
+    /// Reference distance of wheel `w` on its trajectory after `since_m` at factor `kappa`.
+    fn reference_m(&self, w: usize, kappa: f64) -> f64 {
+        self.join.map_or(0.0, |j| j[w].from_m) + kappa * self.since_m
+    }
+
+    /// The farthest reference distance of its wheels.
+    fn farthest_m(&self, kappa: f64) -> f64 {
+        let from = self
+            .join
+            .map_or(0.0, |j| j.iter().map(|w| w.from_m).fold(0.0, f64::max));
+        from + kappa * self.since_m
+    }
+
+    /// Wheel `w`'s measures with its reference at `reference`.
+    fn measures(&self, w: usize, reference: WheelState) -> WheelState {
+        self.join.map_or(reference, |j| j[w].measures(reference))
+    }
 }
 
 fn run_vehicle(
@@ -320,41 +347,44 @@ fn run_vehicle(
     kappa: f64,
     daily_m: &[f64],
     out: &mut SampleOutput,
-    farthest_m: &mut f64,
+    farthest: &mut Farthest,
 ) -> Result<(), String> {
     let s = ctx.scenario;
     let t = ctx.trajectories;
     let vehicle = &s.fleet.vehicles[v];
     let wheels = vehicle.wheels.len();
-    let traj = &t.wheels[t.vehicle_set[v]][load_state];
     let mut state = VehicleRun {
         since_m: 0.0,
         odometer_m: 0.0,
         diameter_m: vehicle.wheels.first().map_or(0.0, |w| w.diameter_m),
         limit_recorded: vec![false; wheels],
+        set: t.vehicle_set[v],
+        join: t.joins[v][load_state].as_deref(),
+    };
+    let key = |set: usize| TrajectoryKey::Wheel {
+        set: set as u32,
+        load_state: load_state as u32,
     };
     let mut snapshot = 0;
     for (day, d) in daily_m.iter().enumerate() {
         while snapshot < ctx.snapshot_days.len()
             && ctx.snapshot_days[snapshot].floor() as usize == day
         {
-            record_wheels(ctx, v, snapshot, &state, kappa, traj, out)?;
+            record_wheels(ctx, v, snapshot, &state, kappa, load_state, out)?;
             snapshot += 1;
         }
         state.since_m += d;
         state.odometer_m += d;
-        *farthest_m = farthest_m.max(kappa * state.since_m);
-        let measures: Vec<WheelState> = {
-            let mut tr = traj.lock().map_err(|_| "a worker panicked".to_string())?;
-            tr.extend_to(kappa * state.since_m);
-            (0..wheels)
-                .map(|w| tr.measures_at(w, kappa * state.since_m))
-                .collect::<Result<_, _>>()?
-        };
-        check_and_turn(ctx, v, day, &measures, &mut state, out);
+        farthest.note(key(state.set), state.farthest_m(kappa));
+        let measures = daily_measures(t, &state, load_state, kappa, wheels)?;
+        if check_and_turn(ctx, v, day, &measures, &mut state, out) {
+            // From the next day on: the design set, from its start.
+            state.set = t.turned_set[v];
+            state.join = None;
+        }
     }
     while snapshot < ctx.snapshot_days.len() {
-        record_wheels(ctx, v, snapshot, &state, kappa, traj, out)?;
+        record_wheels(ctx, v, snapshot, &state, kappa, load_state, out)?;
         snapshot += 1;
     }
     for (w, done) in state.limit_recorded.iter().enumerate() {
@@ -371,11 +401,31 @@ fn run_vehicle(
     Ok(())
 }
 
+/// The measures of a vehicle's wheels at the end of a day.
+fn daily_measures(
+    t: &Trajectories,
+    state: &VehicleRun,
+    load_state: usize,
+    kappa: f64,
+    wheels: usize,
+) -> Result<Vec<WheelState>, String> {
+    let mut tr = t.wheels[state.set][load_state]
+        .lock()
+        .map_err(|_| "a worker panicked".to_string())?;
+    tr.extend_to(state.farthest_m(kappa));
+    (0..wheels)
+        .map(|w| {
+            tr.measures_at(w, state.reference_m(w, kappa))
+                .map(|m| state.measures(w, m))
+        })
+        .collect()
+}
+
 fn ctx_class(ctx: &SampleContext, v: usize, w: usize) -> usize {
     ctx.trajectories.wheel_class[v][w]
 }
 
-/// The evening check: turns the vehicle when a wheel is due.
+/// The evening check: turns the vehicle when a wheel is due (true when it did).
 fn check_and_turn(
     ctx: &SampleContext,
     v: usize,
@@ -383,7 +433,7 @@ fn check_and_turn(
     measures: &[WheelState],
     state: &mut VehicleRun,
     out: &mut SampleOutput,
-) {
+) -> bool {
     let policy = ctx.policy;
     let mut reasons: Vec<&'static str> = Vec::new();
     for (w, m) in measures.iter().enumerate() {
@@ -415,7 +465,7 @@ fn check_and_turn(
     }
     let interval_due = policy.interval_m.is_some_and(|i| state.since_m >= i);
     if reasons.is_empty() && !interval_due {
-        return;
+        return false;
     }
     // Wheels turned before reaching a limit themselves are censored at this visit.
     for (w, done) in state.limit_recorded.iter_mut().enumerate() {
@@ -444,13 +494,7 @@ fn check_and_turn(
     let before = state.diameter_m;
     let (after, loss, scrapped) = match policy.turn(before, sd_new, sd_worn, scrap) {
         TurningOutcome::Reprofiled { diameter_m, loss_m } => (diameter_m, loss_m, false),
-        TurningOutcome::Scrapped { .. } => {
-            let new = ctx.scenario.fleet.vehicles[v]
-                .wheels
-                .first()
-                .map_or(before, |w| w.diameter_m);
-            (new, 0.0, true)
-        }
+        TurningOutcome::Scrapped { .. } => (t.new_diameter_m[v], 0.0, true),
     };
     // Material turned off: a ring of the cut's radial depth over each profile's width.
     let volume: f64 = if scrapped {
@@ -480,6 +524,7 @@ fn check_and_turn(
     state.since_m = 0.0;
     // A new wear cycle: each wheel may reach a limit again.
     state.limit_recorded.iter_mut().for_each(|d| *d = false);
+    true
 }
 
 fn record_wheels(
@@ -488,15 +533,23 @@ fn record_wheels(
     snapshot: usize,
     state: &VehicleRun,
     kappa: f64,
-    traj: &Mutex<WheelTrajectory>,
+    load_state: usize,
     out: &mut SampleOutput,
 ) -> Result<(), String> {
-    let mut tr = traj.lock().map_err(|_| "a worker panicked".to_string())?;
+    let mut tr = ctx.trajectories.wheels[state.set][load_state]
+        .lock()
+        .map_err(|_| "a worker panicked".to_string())?;
     let wheels = ctx.scenario.fleet.vehicles[v].wheels.len();
-    tr.extend_to(kappa * state.since_m);
+    tr.extend_to(state.farthest_m(kappa));
     for w in 0..wheels {
-        let (depth, m) = tr.at(w, kappa * state.since_m)?;
-        let sd_error_m = tr.sd_error_at(w, kappa * state.since_m)?;
+        let x_m = state.reference_m(w, kappa);
+        let (depth, reference) = tr.at(w, x_m)?;
+        let m = state.measures(w, reference);
+        let depth = match state.join {
+            Some(j) => j[w].depths(depth),
+            None => depth,
+        };
+        let sd_error_m = tr.sd_error_at(w, x_m)?;
         let class = ctx_class(ctx, v, w);
         out.wheel_profiles.push(WheelObservation {
             vehicle: v,

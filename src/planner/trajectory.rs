@@ -790,6 +790,22 @@ impl<'a> WheelTrajectory<'a> {
         })
     }
 
+    /// Wheel `w`'s depth grid (its class's, on the design profile).
+    pub fn grid(&self, w: usize) -> &ProfileGrid {
+        &self.kind.grids[w]
+    }
+
+    /// The trajectory with its first state's depths measured on its grids: a trajectory
+    /// that starts from a measured wheel, not from the grid's own design profile (whose
+    /// depths are zero by construction).
+    pub fn with_start_depths_on_grids(mut self) -> Self {
+        let first = &mut self.steps[0];
+        for (w, p) in first.profiles.iter().enumerate() {
+            first.depths[w] = self.kind.grids[w].depths_of(p);
+        }
+        self
+    }
+
     /// Share-weighted wheel loads of the vehicle on `wheels`.
     fn loads_at(&mut self, wheels: &[Profile]) -> Result<Vec<WearLoad>, String> {
         let mut total: Option<Vec<WearLoad>> = None;

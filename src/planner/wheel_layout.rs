@@ -5,18 +5,20 @@
 //!
 //! Assumptions: a vehicle's wheels are listed in fleet order (axle 1 side a, axle 1 side b,
 //! axle 2 …), the order of the model's wheelsets; a start set is the same vehicle type with
-//! the same profile file on every position.
+//! the same profile file on every position. A vehicle is turned to its wheels' design
+//! profiles (their class or own `profile`); one with measured wheels starts from them
+//! ([`crate::planner::join`]).
 //!
 //! Units: m inside (diameters, flange thickness), as everywhere.
 
 use std::path::PathBuf;
 
-use crate::fleet::InitialProfile;
 use crate::planner::error::PlannerError;
 use crate::planner::quasi_static::models_at_payload_states;
 use crate::planner::record::{ProfileGrid, VehicleInfo, WheelClassInfo};
 use crate::profile::io::ProfileCache;
 use crate::profile::{Profile, ProfileKind, ProfilePoint};
+use crate::scenario::planner_settings::MeasuredWheels;
 use crate::scenario::Scenario;
 use crate::vehicle::VehicleModel;
 
@@ -26,15 +28,24 @@ pub(super) struct VehicleModels {
     pub payload_weights: Vec<Vec<f64>>,
 }
 
-/// The distinct initial wheel sets and which vehicle starts on which.
+/// The distinct wheel sets the fleet's vehicles start on or are turned to, and which
+/// vehicle starts on which.
 pub(super) struct StartSets {
     /// (vehicle type, profiles in fleet order).
     pub sets: Vec<(usize, Vec<Profile>)>,
-    /// Per vehicle: its start set.
+    /// Per set: the set of its design profiles (itself for a design set).
+    pub design_of: Vec<usize>,
+    /// Per vehicle: the set it starts on.
     pub vehicle_set: Vec<usize>,
-    /// Per vehicle, per wheel: the initial flange thickness Sd, m.
+    /// Per vehicle: the set of its design profiles, which a turning restores.
+    pub turned_set: Vec<usize>,
+    /// Per vehicle with measured wheels to join to its design set's trajectory
+    /// ([`crate::planner::join`]): each wheel's measured profile (`None`: at design).
+    pub joining: Vec<Option<Vec<Option<Profile>>>>,
+    /// Per vehicle, per wheel: the design profile's flange thickness Sd (what a turning
+    /// restores), m.
     pub initial_sd_m: Vec<Vec<f64>>,
-    /// Per vehicle, per wheel: the lateral extent of the initial profile, m.
+    /// Per vehicle, per wheel: the lateral extent of the design profile, m.
     pub wheel_width_m: Vec<Vec<f64>>,
 }
 
@@ -92,8 +103,10 @@ pub(super) fn vehicle_models(scenario: &Scenario) -> Result<VehicleModels, Plann
     })
 }
 
-/// The start sets of the fleet's vehicles; every initial wheel must be inside the
-/// reprofiling limits (a forecast cannot start from a wheel due for turning).
+/// The start sets of the fleet's vehicles; every wheel must be inside the reprofiling limits
+/// today (a forecast cannot start from a wheel due for turning). A vehicle with measured
+/// wheels starts on its design set and is joined to it (`measured_wheels = joined`,
+/// [`crate::planner::join`]), or on a set of its measured profiles (`own`).
 pub(super) fn start_sets(
     scenario: &Scenario,
     files: &mut ProfileCache,
@@ -101,59 +114,126 @@ pub(super) fn start_sets(
     let fleet = &scenario.fleet;
     let mut out = StartSets {
         sets: Vec::new(),
+        design_of: Vec::new(),
         vehicle_set: Vec::new(),
+        turned_set: Vec::new(),
+        joining: Vec::new(),
         initial_sd_m: Vec::new(),
         wheel_width_m: Vec::new(),
     };
-    let mut set_paths: Vec<(usize, Vec<PathBuf>)> = Vec::new();
+    let mut keys: Vec<(usize, Vec<PathBuf>)> = Vec::new();
     for v in &fleet.vehicles {
-        let paths: Vec<PathBuf> = v
+        let design: Vec<PathBuf> = v
             .wheels
             .iter()
-            .map(|w| match &w.initial {
-                InitialProfile::Class(c) => fleet.wheel_classes[*c].profile.clone(),
-                InitialProfile::File(p) => p.clone(),
-            })
+            .map(|w| w.design_profile(&fleet.wheel_classes).to_path_buf())
             .collect();
-        let key = (v.vehicle_type, paths.clone());
-        let set = match set_paths.iter().position(|k| *k == key) {
-            Some(i) => i,
-            None => {
-                let profiles = paths
+        let current: Vec<PathBuf> = v
+            .wheels
+            .iter()
+            .map(|w| w.current_profile(&fleet.wheel_classes).to_path_buf())
+            .collect();
+        let design_set = intern(
+            &mut out,
+            &mut keys,
+            files,
+            (v.vehicle_type, design.clone()),
+            None,
+        )?;
+        let measured = v.wheels.iter().any(|w| w.measured.is_some());
+        let (start, joining) = match (measured, scenario.planner.measured_wheels) {
+            (false, _) => (design_set, None),
+            (true, MeasuredWheels::Own) => {
+                let key = (v.vehicle_type, current.clone());
+                (
+                    intern(&mut out, &mut keys, files, key, Some(design_set))?,
+                    None,
+                )
+            }
+            (true, MeasuredWheels::Joined { .. }) => {
+                let profiles = v
+                    .wheels
                     .iter()
-                    .map(|p| cached(files, p, ProfileKind::Wheel))
+                    .map(|w| {
+                        w.measured
+                            .as_ref()
+                            .map(|m| cached(files, m, ProfileKind::Wheel))
+                            .transpose()
+                    })
                     .collect::<Result<Vec<_>, _>>()?;
-                set_paths.push(key);
-                out.sets.push((v.vehicle_type, profiles));
-                out.sets.len() - 1
+                (design_set, Some(profiles))
             }
         };
-        out.vehicle_set.push(set);
-        let profiles = &out.sets[set].1;
-        out.initial_sd_m
-            .push(initial_flange_thickness(scenario, v, profiles, &paths)?);
+        out.vehicle_set.push(start);
+        out.turned_set.push(design_set);
+        out.joining.push(joining);
+        let today = current
+            .iter()
+            .map(|p| cached(files, p, ProfileKind::Wheel))
+            .collect::<Result<Vec<_>, _>>()?;
+        check_within_limits(scenario, v, &today, &current)?;
+        let profiles = &out.sets[design_set].1;
+        out.initial_sd_m.push(flange_thickness(profiles, &design)?);
         out.wheel_width_m
             .push(profiles.iter().map(width_m).collect());
     }
     Ok(out)
 }
 
-/// The flange thickness of each initial wheel of vehicle `v`, m; an error if a wheel is
-/// already outside the reprofiling limits.
-fn initial_flange_thickness(
+/// The index of the set `key` (vehicle type, profile files), added if new; `design`: the
+/// set of its design profiles (`None`: it is one).
+fn intern(
+    out: &mut StartSets,
+    keys: &mut Vec<(usize, Vec<PathBuf>)>,
+    files: &mut ProfileCache,
+    key: (usize, Vec<PathBuf>),
+    design: Option<usize>,
+) -> Result<usize, PlannerError> {
+    if let Some(i) = keys.iter().position(|k| *k == key) {
+        return Ok(i);
+    }
+    let profiles = key
+        .1
+        .iter()
+        .map(|p| cached(files, p, ProfileKind::Wheel))
+        .collect::<Result<Vec<_>, _>>()?;
+    out.sets.push((key.0, profiles));
+    keys.push(key);
+    let i = out.sets.len() - 1;
+    out.design_of.push(design.unwrap_or(i));
+    Ok(i)
+}
+
+/// Each profile's flange thickness Sd, m (`paths` name them in errors).
+fn flange_thickness(profiles: &[Profile], paths: &[PathBuf]) -> Result<Vec<f64>, PlannerError> {
+    profiles
+        .iter()
+        .zip(paths)
+        .map(|(p, path)| {
+            crate::profile::measures::wheel_measures(p)
+                .map(|m| m.flange_thickness)
+                .map_err(|e| PlannerError::Input {
+                    file: path.clone(),
+                    message: format!("wheel measures of the profile: {e}"),
+                })
+        })
+        .collect()
+}
+
+/// An error if a wheel of vehicle `v` on `profiles` today (read from `paths`) is already
+/// outside the reprofiling limits.
+fn check_within_limits(
     scenario: &Scenario,
     v: &crate::fleet::Vehicle,
     profiles: &[Profile],
     paths: &[PathBuf],
-) -> Result<Vec<f64>, PlannerError> {
+) -> Result<(), PlannerError> {
     let fleet = &scenario.fleet;
-    let mut sd = Vec::new();
     for (p, path) in profiles.iter().zip(paths) {
         let m = crate::profile::measures::wheel_measures(p).map_err(|e| PlannerError::Input {
             file: path.clone(),
             message: format!("wheel measures of the initial profile: {e}"),
         })?;
-        sd.push(m.flange_thickness);
         let breaches = fleet
             .reprofiling
             .breaches(&m, v.wheels.first().map_or(0.0, |w| w.diameter_m));
@@ -173,7 +253,7 @@ fn initial_flange_thickness(
             });
         }
     }
-    Ok(sd)
+    Ok(())
 }
 
 /// Lateral extent of a profile, m.
@@ -198,16 +278,19 @@ pub(super) fn grid_on(
     Ok(ProfileGrid::on(&start, grid_points))
 }
 
-/// Per start set, per wheel: its grid.
+/// Per start set, per wheel: its grid, on the set's design profiles (a set of measured
+/// profiles reports its depths on its design's grid, as the joined wheels do).
 pub(super) fn set_grids(
     scenario: &Scenario,
     sets: &StartSets,
 ) -> Result<Vec<Vec<ProfileGrid>>, PlannerError> {
     let p = &scenario.planner;
-    sets.sets
+    sets.design_of
         .iter()
-        .map(|(_, ps)| {
-            ps.iter()
+        .map(|&design| {
+            sets.sets[design]
+                .1
+                .iter()
                 .map(|q| grid_on(q, p.wheel_nodes, p.grid_points))
                 .collect::<Result<Vec<_>, _>>()
         })
@@ -238,7 +321,7 @@ pub(super) fn wheel_classes(
                     vehicle_type: vt.id.clone(),
                     axle: wheel.axle,
                     side: wheel.side.name().to_string(),
-                    grid: set_grids[sets.vehicle_set[vi]][w].clone(),
+                    grid: set_grids[sets.turned_set[vi]][w].clone(),
                 });
                 out.classes.len() - 1
             });

@@ -24,6 +24,7 @@
 //! cells = "network"                        # or "virtual_track": how wheel cells are binned
 //! smoothing = { method = "gaussian", sigma_mm = 1.0 }  # of each step's depth (or
 //!                                          # moving_average / window_mm, none)
+//! measured_wheels = { start = "joined", tolerance_mm = 0.2 }  # or { start = "own" }
 //!
 //! [planner.friction]                       # friction collective, one state per sample
 //! values = [0.25, 0.30, 0.40]              # on rails of friction class "dry"
@@ -86,6 +87,12 @@
 //!   the horizon's mean: a rail's first days see worn wheels in it too (state it when the
 //!   horizon is much longer than a wheel life: there the mix is what the rail sees).
 //!   1 keeps the initial wheels only; other traffic keeps its classes as before.
+//! * **Measured wheels** (fleet `measured = …`, `railwear fleet import`): `joined` (default)
+//!   follows each measured wheel on its design profile's reference trajectory from its
+//!   equivalent state, with the measured differences carried as offsets, where the
+//!   reference explains the wheel within `tolerance_mm` (measures and shape); a vehicle
+//!   that it does not gets its own trajectory, as `own` gives every measured vehicle
+//!   ([`crate::planner::join`]). A turning restores the design profile either way.
 //! * **Cells**: the wheels' load cells bin the network's curve pieces by curve band
 //!   (`network`, default) or by the classes of the statistical virtual track of seed 002 §6
 //!   under the scenario's `[virtual_track]` bins (`virtual_track`: each cell on its class's
@@ -146,6 +153,37 @@ pub struct PlannerSpec {
     pub cells: CellSource,
     #[serde(default)]
     pub smoothing: Option<Smoothing>,
+    #[serde(default)]
+    pub measured_wheels: MeasuredWheels,
+}
+
+/// How wheels that start from a measured profile (fleet `measured = …`) are followed
+/// (`[planner.measured_wheels]`, [`crate::planner::join`]).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(tag = "start", rename_all = "snake_case", deny_unknown_fields)]
+pub enum MeasuredWheels {
+    /// On their design's reference trajectory from their equivalent state, where it is
+    /// within `tolerance_mm` of the measured wheel; else on their own trajectory.
+    Joined {
+        #[serde(default = "default_join_tolerance_mm")]
+        tolerance_mm: f64,
+    },
+    /// Every measured vehicle on its own trajectory (cost grows with distinct vehicles).
+    Own,
+}
+
+/// 0.2 mm: twice MiniProf's repeatability (0.1 mm, issue 19), so a wheel within the
+/// measurement error of its reference path joins it.
+fn default_join_tolerance_mm() -> f64 {
+    0.2
+}
+
+impl Default for MeasuredWheels {
+    fn default() -> Self {
+        MeasuredWheels::Joined {
+            tolerance_mm: default_join_tolerance_mm(),
+        }
+    }
 }
 
 /// How the wheels' load cells bin the network's curves (`[planner] cells`).
@@ -359,6 +397,7 @@ pub struct PlannerSettings {
     pub cells: CellSource,
     /// Smoothing of each step's depth before its removal ([`Smoothing`]).
     pub smoothing: Smoothing,
+    pub measured_wheels: MeasuredWheels,
 }
 
 /// Dry wheel–rail friction of seed 001 (μ 0.3 on dry rail in its GENSYS runs) with a
@@ -507,6 +546,17 @@ impl PlannerSettings {
                 "must be finite, positive and at most 50 (mm)",
             )
         })?;
+        if let MeasuredWheels::Joined { tolerance_mm } = spec.measured_wheels {
+            // 1 µm to 5 mm: below, no measured wheel joins (profile files carry µm); above,
+            // a wheel half-way to its limits would join a new one.
+            if !(tolerance_mm.is_finite() && (1e-3..=5.0).contains(&tolerance_mm)) {
+                return Err(err(
+                    "measured_wheels.tolerance_mm",
+                    tolerance_mm.to_string(),
+                    "must be between 0.001 and 5 (mm)",
+                ));
+            }
+        }
         Ok(Self {
             snapshot_days,
             grid_points,
@@ -525,6 +575,7 @@ impl PlannerSettings {
             rail_wheel_states,
             cells: spec.cells,
             smoothing,
+            measured_wheels: spec.measured_wheels,
         })
     }
 }

@@ -49,10 +49,10 @@ fn planner_made_campaign(dir: &Path) -> (PathBuf, f64) {
         ));
     }
     let mut exact = 0.0;
+    let distances = [TRUE_FACTOR * DISTANCE_M, TRUE_FACTOR * DISTANCE_M * 2.0];
+    let states = reference_wheel_profiles(&scenario, &distances).unwrap();
     for (k, date) in [(1, "2025-07-10"), (2, "2026-01-10")] {
-        let states =
-            reference_wheel_profiles(&scenario, TRUE_FACTOR * DISTANCE_M * k as f64).unwrap();
-        let (reached_m, profiles) = &states[0];
+        let (reached_m, profiles) = &states[0][k - 1];
         if k == 1 {
             exact = reached_m / DISTANCE_M;
         }

@@ -129,17 +129,16 @@ fn every_wheel_starts_from_its_latest_measurement_and_the_vehicle_from_its_odome
     assert!((v.odometer_m - s03.odometer_km * 1e3).abs() < 1e-6);
     let w = &v.wheels[Vehicle::wheel_index(1, VehicleSide::A)];
     assert!((w.diameter_m - 0.6512).abs() < 1e-12);
-    match &w.initial {
-        InitialProfile::File(p) => {
-            assert_eq!(
-                std::fs::read(p).unwrap(),
-                std::fs::read(dir.join("2025-03/w80.csv")).unwrap()
-            )
-        }
-        other => panic!("axle 1 a should be its measured file, is {other:?}"),
-    }
+    // It starts from its measured file and keeps its design class (a turning restores it).
+    let measured = w.measured.as_ref().expect("axle 1 a is measured");
+    assert_eq!(
+        std::fs::read(measured).unwrap(),
+        std::fs::read(dir.join("2025-03/w80.csv")).unwrap()
+    );
+    assert_eq!(w.initial, InitialProfile::Class(0));
     let untouched = &v.wheels[Vehicle::wheel_index(3, VehicleSide::B)];
     assert_eq!(untouched.initial, InitialProfile::Class(0));
+    assert_eq!(untouched.measured, None);
     // The base file's comments are kept.
     let text = std::fs::read_to_string(&out).unwrap();
     assert!(text.contains("# Measured state written by `railwear fleet import`"));

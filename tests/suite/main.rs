@@ -19,6 +19,7 @@ mod contact_tangential;
 mod fleet_import;
 mod fuzz_readers;
 mod layering;
+mod measured_start;
 mod minuetto_scenario;
 mod network_validation;
 mod network_virtual_track;

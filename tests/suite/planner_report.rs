@@ -232,6 +232,7 @@ fn whole() -> PlanResult {
             ..Default::default()
         },
         wall_seconds: 4321.987,
+        measured_start: Default::default(),
     }
 }
 
@@ -366,6 +367,7 @@ fn shards(result: &PlanResult, n: u32) -> Vec<PlanResult> {
                 // What a shard run states: the counts of its own samples' reads.
                 cache: CacheStats::of_records(&records),
                 wall_seconds: result.wall_seconds / f64::from(n),
+                measured_start: result.measured_start,
             }
         })
         .collect()
