@@ -47,6 +47,8 @@ use crate::scenario::Scenario;
 use crate::stats::importance::{importance_posterior, LogNormal, Posterior};
 use crate::stats::weighted_quantile_sorted;
 
+pub mod synthetic;
+
 /// A gain of Sd between two campaigns above which the wheel was turned in between, m: wear
 /// only thins a flange, and 1 mm is ten times MiniProf's repeatability.
 pub const TURNED_SD_GAIN_M: f64 = 1.0 * MM;
@@ -287,14 +289,55 @@ pub fn calibrate(
         )));
     }
     let (pairs, mut notes) = wheel_pairs(manifest, &scenario.fleet)?;
-    let paths = pair_paths(scenario, &pairs, settings.max_factor, &mut notes)?;
-    let dates = manifest.dates();
+    let paths = reference_paths(scenario, &pairs, settings.max_factor, &mut notes)?;
+    calibrate_on(pairs, &paths, &manifest.dates(), settings, notes)
+}
+
+/// Each pair's reference path, in pair order: the costly stage of [`calibrate`], shared by
+/// calibrations of pairs that start from the same profiles over the same distances.
+#[derive(Debug, Clone)]
+pub struct PairPaths(Vec<PairPath>);
+
+/// The reference paths of `pairs` (see the module header), followed to `max_factor` × each
+/// start's longest Δx; notes on starts that did not join or whose trajectory stopped.
+pub fn reference_paths(
+    scenario: &Scenario,
+    pairs: &[WheelPair],
+    max_factor: f64,
+    notes: &mut Vec<String>,
+) -> Result<PairPaths, CalibrationError> {
+    pair_paths(scenario, pairs, max_factor, notes).map(PairPaths)
+}
+
+/// The calibration of `pairs` on their `paths` ([`reference_paths`]); `dates` are the
+/// campaigns' (three or more: the last one's pairs are held out).
+pub fn calibrate_on(
+    pairs: Vec<WheelPair>,
+    paths: &PairPaths,
+    dates: &[chrono::NaiveDate],
+    settings: CalibrationSettings,
+    notes: Vec<String>,
+) -> Result<Calibration, CalibrationError> {
+    if !(settings.max_factor.is_finite() && (1.0..=100.0).contains(&settings.max_factor)) {
+        return Err(CalibrationError::Data(format!(
+            "max_factor = {}: between 1 and 100",
+            settings.max_factor
+        )));
+    }
+    if paths.0.len() != pairs.len() {
+        return Err(CalibrationError::Data(format!(
+            "{} pairs but {} reference paths",
+            pairs.len(),
+            paths.0.len()
+        )));
+    }
+    let paths = &paths.0;
     let held_out_date = (dates.len() >= 3).then(|| *dates.last().expect("three dates"));
     let fitted = |i: &usize| held_out_date != Some(pairs[*i].to.date);
     let all: Vec<usize> = (0..pairs.len()).collect();
     let posterior_of = |members: &[usize]| -> Result<Posterior, CalibrationError> {
         let used: Vec<usize> = members.iter().copied().filter(fitted).collect();
-        let log_likelihood = |kappa: f64| log_likelihood(kappa, &used, &pairs, &paths, settings);
+        let log_likelihood = |kappa: f64| log_likelihood(kappa, &used, &pairs, paths, settings);
         Ok(importance_posterior(
             settings.prior,
             settings.prior,

@@ -170,6 +170,8 @@ pub struct Forecast {
     /// One entry per month of the horizon.
     pub workshop: Vec<MonthLoad>,
     pub workshop_events_outside: u64,
+    /// How the fleet's measured wheels started.
+    pub measured_start: crate::planner::record::MeasuredStart,
 }
 
 /// A result that cannot be folded: it contradicts its own layout.
@@ -307,6 +309,7 @@ impl Forecast {
             time_to_limit: limit_spreads(layout, &done),
             workshop,
             workshop_events_outside: outside,
+            measured_start: result.measured_start,
         })
     }
 

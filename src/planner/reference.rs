@@ -174,23 +174,32 @@ pub fn reference_wheel_paths(
 /// order).
 pub type ReferenceProfiles = (f64, Vec<Profile>);
 
+/// Reference wheel states of every start set, and the design set of each fleet vehicle.
+#[derive(Debug, Clone)]
+pub struct ReferenceStates {
+    /// Per start set, per distance asked for.
+    pub per_set: Vec<Vec<ReferenceProfiles>>,
+    /// Per fleet vehicle: the start set of its design profiles.
+    pub vehicle_set: Vec<usize>,
+}
+
 /// Every wheel position's profile (fleet order) of each start set after each distance of
 /// `distances_m` on its reference trajectory with `wheel_positions = "each"`, at the step
-/// nearest to it: per set, per distance, (the step's own distance m, profiles). For
-/// campaigns made by the planner itself (a calibration whose true factor is known).
+/// nearest to it. For campaigns made by the planner itself (a calibration whose true factor
+/// is known, [`crate::calibrate::synthetic`]).
 pub fn reference_wheel_profiles(
     scenario: &Scenario,
     distances_m: &[f64],
-) -> Result<Vec<Vec<ReferenceProfiles>>, PlannerError> {
+) -> Result<ReferenceStates, PlannerError> {
     with_trajectories(scenario, WheelPositions::Each, |sets, t, state, _| {
-        let mut out = Vec::with_capacity(sets.len());
+        let mut per_set = Vec::with_capacity(sets.len());
         for per_state in &t.wheels[..sets.len()] {
             let mut traj = lock(&per_state[state])?;
             let farthest = distances_m.iter().copied().fold(0.0, f64::max);
             if let Some(failure) = traj.extend_to(farthest).failure("wheel") {
                 return Err(PlannerError::Setup(format!("wheel trajectory: {failure}")));
             }
-            out.push(
+            per_set.push(
                 distances_m
                     .iter()
                     .map(|&x| {
@@ -200,7 +209,10 @@ pub fn reference_wheel_profiles(
                     .collect(),
             );
         }
-        Ok(out)
+        Ok(ReferenceStates {
+            per_set,
+            vehicle_set: t.turned_set.clone(),
+        })
     })
 }
 

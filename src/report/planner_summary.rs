@@ -59,6 +59,7 @@ pub fn summary_markdown(f: &Forecast, files: &[String], check: Option<&StepCheck
     let mut s = String::new();
     header(&mut s, f);
     samples_section(&mut s, f);
+    measured_start_section(&mut s, f);
     inputs_section(&mut s, f);
     wheels_section(&mut s, f);
     limits_section(&mut s, f);
@@ -99,6 +100,47 @@ fn header(s: &mut String, f: &Forecast) {
             .map(f64::to_string)
             .collect::<Vec<_>>()
             .join(", ")
+    );
+}
+
+/// How the fleet's measured wheels started (nothing for a fleet at its design profiles).
+fn measured_start_section(s: &mut String, f: &Forecast) {
+    let m = &f.measured_start;
+    if m.joined_vehicles + m.own_vehicles == 0 {
+        return;
+    }
+    let _ = writeln!(
+        s,
+        "## Measured wheels
+"
+    );
+    if m.tolerance_m == 0.0 {
+        let _ = writeln!(
+            s,
+            "{} vehicle(s) start from their measured wheels on trajectories of their own              (`measured_wheels = {{ start = \"own\" }}`).\n",
+            m.own_vehicles
+        );
+        return;
+    }
+    let _ = writeln!(
+        s,
+        "{} vehicle(s) start from their measured wheels joined to their design profile's \
+         reference trajectory at each wheel's equivalent state, the differences carried as \
+         offsets (largest misfit {} mm of measures or shape, tolerance {} mm); {} vehicle(s) \
+         further than the tolerance run on trajectories of their own{}. A turning restores the \
+         design profile.\n",
+        m.joined_vehicles,
+        num(m.largest_joined_misfit_m * 1e3, 3),
+        num(m.tolerance_m * 1e3, 3),
+        m.own_vehicles,
+        if m.own_vehicles > 0 {
+            format!(
+                " (the nearest {} mm)",
+                num(m.smallest_own_misfit_m * 1e3, 3)
+            )
+        } else {
+            String::new()
+        }
     );
 }
 

@@ -82,7 +82,7 @@ fn measured_vehicles(dir: &Path) -> (String, [f64; 3]) {
     let mut reached = [0.0; 3];
     let mut files = Vec::new();
     let states = reference_wheel_profiles(&new_fleet, &[C1_M, C2_BOGIE1_M, C2_BOGIE2_M]).unwrap();
-    for (k, (at_m, profiles)) in states[0].iter().enumerate() {
+    for (k, (at_m, profiles)) in states.per_set[0].iter().enumerate() {
         reached[k] = *at_m;
         let paths: Vec<PathBuf> = profiles
             .iter()
