@@ -197,7 +197,7 @@ fn new_diameters(scenario: &Scenario) -> Vec<f64> {
 /// Joins every vehicle with measured wheels to its design set's reference trajectory in
 /// every load state ([`crate::planner::join`]), in parallel over the load states (each its
 /// own trajectory, extended as far as the search needs); a vehicle whose wheels are not
-/// within the tolerance in some load state gets trajectories of its own from its measured
+/// within the tolerance in any load state gets trajectories of its own from its measured
 /// profiles instead. What happened is the returned [`MeasuredStart`].
 pub(super) fn join_measured<'a>(
     scenario: &'a Scenario,
@@ -259,11 +259,13 @@ pub(super) fn join_measured<'a>(
                 ))
             })?);
         }
+        // The vehicle's misfit in the load state that explains its wheels best: their past
+        // ran under some friction history, and in the other states the nearest state with
+        // its offsets continues it.
         let misfit = joins
             .iter()
-            .flatten()
-            .map(JoinedWheel::misfit_m)
-            .fold(0.0, f64::max);
+            .map(|state| state.iter().map(JoinedWheel::misfit_m).fold(0.0, f64::max))
+            .fold(f64::INFINITY, f64::min);
         if misfit <= tolerance_m {
             out.joined_vehicles += 1;
             out.largest_joined_misfit_m = out.largest_joined_misfit_m.max(misfit);

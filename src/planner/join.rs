@@ -16,11 +16,15 @@
 //!   measured diameter.
 //! * **Where it holds.** The wear from `x*` on is the reference's, so the join is as good as
 //!   the reference state at `x*` is the measured wheel. The misfit is measured twice: the
-//!   largest measure difference, and the shape difference — the RMS of the depth
-//!   differences along the design profile's normals after the best vertical shift (a
-//!   profile's vertical datum is the instrument's). A vehicle is joined only where both are
+//!   largest measure difference, and the shape difference — the median |depth difference|
+//!   along the design profile's normals after the best vertical shift (a profile's
+//!   vertical datum is the instrument's). A vehicle is joined only where both are
 //!   within the scenario's tolerance (`[planner.measured_wheels] tolerance_mm`, default
-//!   0.2 mm: twice MiniProf's repeatability) in every load state; otherwise it gets a
+//!   0.5 mm: a vehicle's misfit is the largest of 36 noisy measures) in the load state that
+//!   explains it best — its past ran under some friction history; in the other states the
+//!   nearest state and its larger offsets continue it (measured on the bundled synthetic
+//!   campaign, made in the μ 0.30 state: misfits ≈ 0.2 mm there, 0.5–0.6 mm in the μ 0.40
+//!   state); otherwise it gets a
 //!   trajectory of its own from its measured profiles, as `start = "own"` gives every
 //!   measured vehicle (the brute force the join is tested against,
 //!   `tests/suite/measured_start.rs`).
@@ -50,7 +54,7 @@ pub struct JoinedWheel {
     pub depth_offset_m: Vec<f64>,
     /// Largest |difference| of Sd, Sh, qR at the equivalent state, m.
     pub measure_misfit_m: f64,
-    /// RMS depth difference after the best vertical shift, m.
+    /// Median |depth difference| after the best vertical shift, m.
     pub shape_misfit_m: f64,
 }
 
@@ -124,9 +128,11 @@ pub fn nearest_on_path(path: &[(f64, [f64; 3])], target: [f64; 3]) -> (f64, f64)
     (best_x, misfit)
 }
 
-/// RMS of `measured − reference` depths over the grid points where both are defined, after
-/// the vertical shift that minimises it (a shift δz moves a depth by δz·n_z, n_z the inward
-/// normal's vertical component), m.
+/// The median |`measured − reference`| depth over the grid points where both are defined,
+/// after the vertical shift that minimises their squares (a shift δz moves a depth by
+/// δz·n_z, n_z the inward normal's vertical component), m. The median, not the RMS: a grid
+/// normal that meets a worn flank at another crossing than its neighbours' gives one
+/// point a difference of millimetres that is no difference of shape.
 fn shape_misfit_m(measured: &[Option<f64>], reference: &[f64], inward_z: &[f64]) -> f64 {
     let pairs: Vec<(f64, f64)> = measured
         .iter()
@@ -143,8 +149,20 @@ fn shape_misfit_m(measured: &[Option<f64>], reference: &[f64], inward_z: &[f64])
     } else {
         0.0
     };
-    let ss: f64 = pairs.iter().map(|(r, n)| (r - shift * n).powi(2)).sum();
-    (ss / pairs.len() as f64).sqrt()
+    let mut residuals: Vec<f64> = pairs.iter().map(|(r, n)| (r - shift * n).abs()).collect();
+    residuals.sort_by(f64::total_cmp);
+    residuals[residuals.len() / 2]
+}
+
+/// The depth of `profile` along each grid point's normal, where the normal meets it.
+fn depths_found(grid: &crate::planner::record::ProfileGrid, profile: &Profile) -> Vec<Option<f64>> {
+    (0..grid.len())
+        .map(|i| {
+            let n = nalgebra::Vector2::new(-grid.inward_y[i], -grid.inward_z[i]);
+            let p = nalgebra::Vector2::new(grid.y_m[i], grid.z_m[i]);
+            crate::profile::wear_ops::depth_at(n, p, profile)
+        })
+        .collect()
 }
 
 /// Whether the search for equivalent states may stop. It may once every measured wheel's
@@ -241,14 +259,35 @@ pub fn join_vehicle(
             let (from_m, measure_misfit_m) = nearest_on_path(&path, *target);
             let (depth, reference) = t.at(w, from_m)?;
             let grid = t.grid(w);
-            let measured_depth: Vec<Option<f64>> = (0..grid.len())
-                .map(|i| {
-                    let n = nalgebra::Vector2::new(-grid.inward_y[i], -grid.inward_z[i]);
-                    let p = nalgebra::Vector2::new(grid.y_m[i], grid.z_m[i]);
-                    crate::profile::wear_ops::depth_at(n, p, profile)
-                })
+            let measured_depth = depths_found(grid, profile);
+            // The reference's depths where its bracketing states both have one (the
+            // trajectory records 0 where a grid normal misses a state), linear between.
+            let k = t
+                .steps
+                .partition_point(|s| s.distance_m <= from_m)
+                .saturating_sub(1);
+            let a = depths_found(grid, &t.steps[k].profiles[w]);
+            let reference_depth: Vec<Option<f64>> = match t.steps.get(k + 1) {
+                None => a,
+                Some(next) => {
+                    let (x0, x1) = (t.steps[k].distance_m, next.distance_m);
+                    let f = if x1 > x0 {
+                        (from_m - x0) / (x1 - x0)
+                    } else {
+                        0.0
+                    };
+                    a.iter()
+                        .zip(depths_found(grid, &next.profiles[w]))
+                        .map(|(a, b)| Some(a.as_ref()? + f * (b? - a.as_ref()?)))
+                        .collect()
+                }
+            };
+            let both: Vec<Option<f64>> = measured_depth
+                .iter()
+                .zip(&reference_depth)
+                .map(|(m, r)| Some(m.as_ref()? - r.as_ref()?))
                 .collect();
-            let shape_misfit_m = shape_misfit_m(&measured_depth, &depth, &grid.inward_z);
+            let shape_misfit_m = shape_misfit_m(&both, &vec![0.0; both.len()], &grid.inward_z);
             let depth_offset_m = measured_depth
                 .iter()
                 .zip(&depth)
@@ -296,9 +335,16 @@ mod tests {
         let reference = vec![0.0; 20];
         let shifted: Vec<Option<f64>> = inward_z.iter().map(|n| Some(3e-4 * n)).collect();
         assert!(shape_misfit_m(&shifted, &reference, &inward_z) < 1e-15);
-        let bumped: Vec<Option<f64>> = (0..20)
-            .map(|i| Some(if i == 10 { 1e-3 } else { 0.0 }))
+        // A difference over most of the profile is one of shape (±0.2 mm alternating: no
+        // vertical shift explains it); one odd point is not.
+        let rough: Vec<Option<f64>> = (0..20)
+            .map(|i| Some(if i % 2 == 0 { 2e-4 } else { -2e-4 }))
             .collect();
-        assert!(shape_misfit_m(&bumped, &reference, &inward_z) > 1e-4);
+        let m = shape_misfit_m(&rough, &reference, &inward_z);
+        assert!(m > 1e-4 && m < 3e-4, "{m}");
+        let spike: Vec<Option<f64>> = (0..20)
+            .map(|i| Some(if i == 10 { 3e-3 } else { 0.0 }))
+            .collect();
+        assert!(shape_misfit_m(&spike, &reference, &inward_z) < 1e-4);
     }
 }

@@ -24,7 +24,7 @@
 //! cells = "network"                        # or "virtual_track": how wheel cells are binned
 //! smoothing = { method = "gaussian", sigma_mm = 1.0 }  # of each step's depth (or
 //!                                          # moving_average / window_mm, none)
-//! measured_wheels = { start = "joined", tolerance_mm = 0.2 }  # or { start = "own" }
+//! measured_wheels = { start = "joined", tolerance_mm = 0.5 }  # or { start = "own" }
 //!
 //! [planner.friction]                       # friction collective, one state per sample
 //! values = [0.25, 0.30, 0.40]              # on rails of friction class "dry"
@@ -172,10 +172,13 @@ pub enum MeasuredWheels {
     Own,
 }
 
-/// 0.2 mm: twice MiniProf's repeatability (0.1 mm, issue 19), so a wheel within the
-/// measurement error of its reference path joins it.
+/// 0.5 mm: five times MiniProf's repeatability (0.1 mm, issue 19). A vehicle's misfit is
+/// the largest of its wheels' three measures, so measurement noise alone puts it near three
+/// repeatabilities (measured: 0.23 mm for the bundled synthetic campaign's Sirio trams, 36
+/// measures each with ≈ 0.08 mm of noise); a vehicle that wore along another path is
+/// further off.
 fn default_join_tolerance_mm() -> f64 {
-    0.2
+    0.5
 }
 
 impl Default for MeasuredWheels {

@@ -274,3 +274,80 @@ fn relative_paths_are_rebased_between_folders() {
         PathBuf::from("f.csv")
     );
 }
+
+#[test]
+fn synthesize_writes_campaigns_that_import_and_refuses_bad_settings() {
+    let dir = std::env::temp_dir().join(format!("railwear-synth-{}", std::process::id()));
+    let scenario =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/planner_exact/scenario.toml");
+    let synth = |extra: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_railwear"))
+            .args(["fleet", "synthesize"])
+            .arg(&scenario)
+            .arg("-o")
+            .arg(&dir)
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    let bad = synth(&["--campaigns", "0"]);
+    assert_eq!(bad.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("campaigns 0"));
+    let bad = synth(&["--noise-mm", "5"]);
+    assert_eq!(bad.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("noise 5 mm"));
+    assert!(!dir.join("manifest.csv").exists(), "nothing written");
+    let ok = synth(&[
+        "--campaigns",
+        "2",
+        "--interval-km",
+        "50",
+        "--max-age-km",
+        "40",
+        "--factor",
+        "2",
+    ]);
+    assert!(
+        ok.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
+    let manifest = std::fs::read_to_string(dir.join("manifest.csv")).unwrap();
+    // The ring's one coach: 8 wheels in each of 2 campaigns, 50 km apart.
+    assert_eq!(manifest.lines().count(), 1 + 16);
+    let second: Vec<&str> = manifest.lines().nth(9).unwrap().split(',').collect();
+    assert_eq!(second[4], "2026-04-16");
+    assert!(
+        (second[5].parse::<f64>().unwrap() - 90.0).abs() < 1e-9,
+        "{second:?}"
+    );
+    let readme = std::fs::read_to_string(dir.join("README.md")).unwrap();
+    assert!(readme.contains("True wear factor κ = 2"), "{readme}");
+    // What it writes is a campaign `fleet import` reads.
+    let fleet = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/planner_exact/fleet.toml");
+    let out = dir.join("measured.toml");
+    let import = Command::new(env!("CARGO_BIN_EXE_railwear"))
+        .args(["fleet", "import"])
+        .arg(dir.join("manifest.csv"))
+        .arg("--fleet")
+        .arg(&fleet)
+        .arg("-o")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        import.status.success(),
+        "{}",
+        String::from_utf8_lossy(&import.stderr)
+    );
+    let measured = Fleet::load(&out).unwrap();
+    assert!(measured.vehicles[0]
+        .wheels
+        .iter()
+        .all(|w| w.measured.is_some()));
+    // Not replaced without --overwrite.
+    let again = synth(&["--campaigns", "1"]);
+    assert_eq!(again.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&again.stderr).contains("--overwrite"));
+    std::fs::remove_dir_all(&dir).ok();
+}

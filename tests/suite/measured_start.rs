@@ -84,6 +84,10 @@ fn measured_vehicles(dir: &Path) -> (String, [f64; 3]) {
     let states = reference_wheel_profiles(&new_fleet, &[C1_M, C2_BOGIE1_M, C2_BOGIE2_M]).unwrap();
     for (k, (at_m, profiles)) in states.per_set[0].iter().enumerate() {
         reached[k] = *at_m;
+        // Noise-free: a profile with measurement noise would make the brute force wear the
+        // noise off as if it were material, while the joined wheel carries it as an offset
+        // (measured with 0.05 mm RMS of smooth noise on C2: Sd gaps up to 0.048 mm and
+        // radius-loss gaps above 0.05 mm) — the gap would be the noise's, not the method's.
         let paths: Vec<PathBuf> = profiles
             .iter()
             .enumerate()
@@ -177,7 +181,7 @@ fn joined_measured_wheels_agree_with_their_own_trajectories() {
     assert_eq!(own.measured_start.own_vehicles, 2);
     // The measured states are the reference's own: their misfit is the CSV's 1 µm rounding
     // and the resampling of a profile to the update's nodes (measured: 0.03 mm of shape),
-    // a quarter of the 0.2 mm tolerance at most.
+    // a tenth of the 0.5 mm tolerance at most.
     assert!(
         joined.measured_start.largest_joined_misfit_m < 0.05e-3,
         "{:?}",
