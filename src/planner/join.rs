@@ -342,9 +342,11 @@ mod tests {
             .collect();
         let m = shape_misfit_m(&rough, &reference, &inward_z);
         assert!(m > 1e-4 && m < 3e-4, "{m}");
+        // A 3 mm spike moves the others only by the least-squares shift it pulls,
+        // 3 mm · n₁₀ / Σn² ≈ 0.19 mm times their own n (median ≈ 0.7): ≈ 0.13 mm.
         let spike: Vec<Option<f64>> = (0..20)
             .map(|i| Some(if i == 10 { 3e-3 } else { 0.0 }))
             .collect();
-        assert!(shape_misfit_m(&spike, &reference, &inward_z) < 1e-4);
+        assert!(shape_misfit_m(&spike, &reference, &inward_z) < 2e-4);
     }
 }
