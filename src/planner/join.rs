@@ -128,17 +128,16 @@ pub fn nearest_on_path(path: &[(f64, [f64; 3])], target: [f64; 3]) -> (f64, f64)
     (best_x, misfit)
 }
 
-/// The median |`measured − reference`| depth over the grid points where both are defined,
-/// after the vertical shift that minimises their squares (a shift δz moves a depth by
+/// The median |difference| of `measured − reference` depths (`None` where either is not
+/// defined) after the vertical shift that minimises their squares (a shift δz moves a depth by
 /// δz·n_z, n_z the inward normal's vertical component), m. The median, not the RMS: a grid
 /// normal that meets a worn flank at another crossing than its neighbours' gives one
 /// point a difference of millimetres that is no difference of shape.
-fn shape_misfit_m(measured: &[Option<f64>], reference: &[f64], inward_z: &[f64]) -> f64 {
-    let pairs: Vec<(f64, f64)> = measured
+fn shape_misfit_m(differences: &[Option<f64>], inward_z: &[f64]) -> f64 {
+    let pairs: Vec<(f64, f64)> = differences
         .iter()
-        .zip(reference)
         .zip(inward_z)
-        .filter_map(|((m, r), n)| m.map(|m| (m - r, *n)))
+        .filter_map(|(d, n)| d.map(|d| (d, *n)))
         .collect();
     if pairs.is_empty() {
         return f64::INFINITY;
@@ -152,17 +151,6 @@ fn shape_misfit_m(measured: &[Option<f64>], reference: &[f64], inward_z: &[f64])
     let mut residuals: Vec<f64> = pairs.iter().map(|(r, n)| (r - shift * n).abs()).collect();
     residuals.sort_by(f64::total_cmp);
     residuals[residuals.len() / 2]
-}
-
-/// The depth of `profile` along each grid point's normal, where the normal meets it.
-fn depths_found(grid: &crate::planner::record::ProfileGrid, profile: &Profile) -> Vec<Option<f64>> {
-    (0..grid.len())
-        .map(|i| {
-            let n = nalgebra::Vector2::new(-grid.inward_y[i], -grid.inward_z[i]);
-            let p = nalgebra::Vector2::new(grid.y_m[i], grid.z_m[i]);
-            crate::profile::wear_ops::depth_at(n, p, profile)
-        })
-        .collect()
 }
 
 /// Whether the search for equivalent states may stop. It may once every measured wheel's
@@ -259,14 +247,14 @@ pub fn join_vehicle(
             let (from_m, measure_misfit_m) = nearest_on_path(&path, *target);
             let (depth, reference) = t.at(w, from_m)?;
             let grid = t.grid(w);
-            let measured_depth = depths_found(grid, profile);
+            let measured_depth = grid.depths_found(profile);
             // The reference's depths where its bracketing states both have one (the
             // trajectory records 0 where a grid normal misses a state), linear between.
             let k = t
                 .steps
                 .partition_point(|s| s.distance_m <= from_m)
                 .saturating_sub(1);
-            let a = depths_found(grid, &t.steps[k].profiles[w]);
+            let a = grid.depths_found(&t.steps[k].profiles[w]);
             let reference_depth: Vec<Option<f64>> = match t.steps.get(k + 1) {
                 None => a,
                 Some(next) => {
@@ -277,7 +265,7 @@ pub fn join_vehicle(
                         0.0
                     };
                     a.iter()
-                        .zip(depths_found(grid, &next.profiles[w]))
+                        .zip(grid.depths_found(&next.profiles[w]))
                         .map(|(a, b)| Some(a.as_ref()? + f * (b? - a.as_ref()?)))
                         .collect()
                 }
@@ -287,7 +275,7 @@ pub fn join_vehicle(
                 .zip(&reference_depth)
                 .map(|(m, r)| Some(m.as_ref()? - r.as_ref()?))
                 .collect();
-            let shape_misfit_m = shape_misfit_m(&both, &vec![0.0; both.len()], &grid.inward_z);
+            let shape_misfit_m = shape_misfit_m(&both, &grid.inward_z);
             let depth_offset_m = measured_depth
                 .iter()
                 .zip(&depth)
@@ -332,21 +320,20 @@ mod tests {
     #[test]
     fn a_vertical_shift_is_no_shape_misfit() {
         let inward_z: Vec<f64> = (0..20).map(|i| (i as f64 / 19.0 * 1.5).cos()).collect();
-        let reference = vec![0.0; 20];
         let shifted: Vec<Option<f64>> = inward_z.iter().map(|n| Some(3e-4 * n)).collect();
-        assert!(shape_misfit_m(&shifted, &reference, &inward_z) < 1e-15);
+        assert!(shape_misfit_m(&shifted, &inward_z) < 1e-15);
         // A difference over most of the profile is one of shape (±0.2 mm alternating: no
         // vertical shift explains it); one odd point is not.
         let rough: Vec<Option<f64>> = (0..20)
             .map(|i| Some(if i % 2 == 0 { 2e-4 } else { -2e-4 }))
             .collect();
-        let m = shape_misfit_m(&rough, &reference, &inward_z);
+        let m = shape_misfit_m(&rough, &inward_z);
         assert!(m > 1e-4 && m < 3e-4, "{m}");
         // A 3 mm spike moves the others only by the least-squares shift it pulls,
         // 3 mm · n₁₀ / Σn² ≈ 0.19 mm times their own n (median ≈ 0.7): ≈ 0.13 mm.
         let spike: Vec<Option<f64>> = (0..20)
             .map(|i| Some(if i == 10 { 3e-3 } else { 0.0 }))
             .collect();
-        assert!(shape_misfit_m(&spike, &reference, &inward_z) < 2e-4);
+        assert!(shape_misfit_m(&spike, &inward_z) < 2e-4);
     }
 }

@@ -67,11 +67,20 @@ impl ProfileGrid {
     /// Depths of a worn profile at every grid point, m (0 where the worn profile does not
     /// reach, e.g. beyond its ends).
     pub fn depths_of(&self, worn: &Profile) -> Vec<f64> {
+        self.depths_found(worn)
+            .into_iter()
+            .map(|d| d.unwrap_or(0.0))
+            .collect()
+    }
+
+    /// Depths of a worn profile at every grid point, m, `None` where the grid normal does
+    /// not meet it.
+    pub fn depths_found(&self, worn: &Profile) -> Vec<Option<f64>> {
         (0..self.len())
             .map(|i| {
                 let n = nalgebra::Vector2::new(-self.inward_y[i], -self.inward_z[i]);
                 let p = nalgebra::Vector2::new(self.y_m[i], self.z_m[i]);
-                crate::profile::wear_ops::depth_at(n, p, worn).unwrap_or(0.0)
+                crate::profile::wear_ops::depth_at(n, p, worn)
             })
             .collect()
     }
